@@ -53,6 +53,7 @@ pub use analysis::{
     mean_square_through, poles, rms_through, white_noise_variance,
 };
 pub use block::{Block, Ctx, LinearModel, Outputs, PortSpec, SampleStream, StreamWindow};
+pub use blocks::{Disturbance, NoiseProcess};
 pub use diagram::{BlockId, Diagram, DiagramBuilder};
 pub use error::DynamicsError;
 pub use fast::{rk4_matrices, zoh_discretize};

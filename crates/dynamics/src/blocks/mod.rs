@@ -6,10 +6,13 @@
 //!   [`Gain`], [`Sum`], [`Integrator`], [`FirstOrderLag`], [`LeadLag`], [`SecondOrder`],
 //!   [`FilteredDerivative`].
 //! - Nonlinear: [`DeadZone`], [`Saturation`], [`Quantizer`], [`FrictionInertia`].
+//! - Noise processes with exact PSDs ([`NoiseProcess`]; a named one is a [`Disturbance`]):
+//!   [`HeldWhiteNoise`], [`RandomWalkNoise`], [`GaussMarkovNoise`].
 //! - Sources: [`Constant`], [`Step`], [`Sine`], [`Chirp`], [`Pulse`], [`WhiteNoise`], and
 //!   [`StreamSource`] for external sample streams.
 
 mod linear;
+mod noise;
 mod nonlinear;
 mod sources;
 
@@ -18,5 +21,6 @@ pub use linear::{
     FilteredDerivative, FirstOrderLag, Gain, Integrator, LeadLag, SecondOrder, StateSpace, Sum,
     TransferFunction,
 };
+pub use noise::{Disturbance, GaussMarkovNoise, HeldWhiteNoise, NoiseProcess, RandomWalkNoise};
 pub use nonlinear::{DeadZone, FrictionInertia, FrictionParams, Quantizer, Saturation};
 pub use sources::{Chirp, ChirpLaw, Constant, Pulse, PulseShape, Sine, Step, WhiteNoise};
