@@ -1,0 +1,277 @@
+//! padsim-scenario: scenario files — strict TOML loading into the testbench's
+//! [`RunSpec`](padsim_testbench::RunSpec), errors that name the file, line, column and key
+//! path, and dumping a spec back with every default written out.
+//!
+//! Main items:
+//! - [`load`]`(path)` and [`parse`]`(text, origin)` → [`Scenario`] (the checked
+//!   [`RunSpec`], where it came from and its text), or a [`ScenarioError`]. A scenario that
+//!   loads has passed every check there is before a run: the file checks (size, kind, text),
+//!   TOML syntax, unknown keys and names (with a "did you mean"), types, PSD names and table
+//!   files, `RunSpec::validate` and `padsim_testbench::check_before_run`.
+//! - [`dump`]`(&spec)`: the spec as TOML, every default written, tables in schema order;
+//!   `dump(parse(dump(x))) == dump(x)`.
+//! - [`DEFAULT_SCENARIO`] (`scenarios/default.toml`, the default job) and
+//!   [`default_scenario`].
+//! - [`ScenarioSpec`]: what a schema type provides (serde both ways and its checks), so the
+//!   machinery also serves other schema types ([`load_as`], [`parse_as`]).
+//!
+//! Every error is one line, `FILE:LINE:COL: KEY.PATH: what was expected, what was found`:
+//!
+//! ```
+//! use std::path::Path;
+//! let e = padsim_scenario::parse("[run]\nstep_s = 0.01\nduraton_s = 10.0\n", Path::new("a.toml"))
+//!     .unwrap_err()
+//!     .to_string();
+//! assert!(e.starts_with("a.toml:3:1: run.duraton_s: unknown key, expected one of "), "{e}");
+//! assert!(e.ends_with("; did you mean `duration_s`?"), "{e}");
+//!
+//! let s = padsim_scenario::default_scenario();
+//! let text = padsim_scenario::dump(&s.spec)?;
+//! assert_eq!(padsim_scenario::parse(&text, Path::new("dumped.toml"))?.spec, s.spec);
+//! # Ok::<(), padsim_scenario::ScenarioError>(())
+//! ```
+//!
+//! The file format, every key, its unit, default and range: `docs/scenarios.md`.
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+use toml::de::DeTable;
+
+mod error;
+mod file;
+mod files;
+pub mod locate;
+mod message;
+
+pub use error::{Located, ScenarioError};
+pub use file::MAX_SCENARIO_BYTES;
+pub use files::MAX_TABLE_BYTES;
+pub use locate::{KeyIndex, KeyPath, line_col};
+pub use message::suggest;
+
+use padsim_testbench::RunSpec;
+
+/// The default job's scenario (`scenarios/default.toml`, embedded): `mit-level-vial` beside
+/// `bare-floor` at the reference site, the gyro with its input axis east under the
+/// `gyro-drift-filter` test (τ = 10 s) and `platform-error`, one day at a 0.01-s step.
+pub const DEFAULT_SCENARIO: &str = include_str!("../../../scenarios/default.toml");
+
+/// The name [`default_scenario`] gives [`DEFAULT_SCENARIO`] in messages.
+pub const DEFAULT_SCENARIO_NAME: &str = "<built-in default scenario>";
+
+/// A schema type a scenario file deserialises into: serde both ways, and the checks that
+/// serde's types cannot express.
+pub trait ScenarioSpec: Serialize + DeserializeOwned {
+    /// Every check beyond the types, in order, stopping at the first failure. The message
+    /// starts with the dotted key path concerned in backticks (`` `run.step_s` must be … ``),
+    /// which is how the error is placed at that key's line.
+    fn check(&self) -> Result<(), String>;
+}
+
+impl ScenarioSpec for RunSpec {
+    fn check(&self) -> Result<(), String> {
+        self.validate().map_err(|e| e.to_string())
+    }
+}
+
+/// A checked scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario<T = RunSpec> {
+    /// The spec, every table-file path resolved (absolute).
+    pub spec: T,
+    /// The file it came from (`None` for [`default_scenario`]); relative table paths were
+    /// resolved against its directory.
+    pub source_path: Option<PathBuf>,
+    /// The scenario's text as read.
+    pub text: String,
+}
+
+/// Loads and checks a scenario file (see the crate doc for the checks).
+///
+/// # Errors
+/// A [`ScenarioError`] whose message starts with the file's name: no such file, not a regular
+/// file, larger than [`MAX_SCENARIO_BYTES`], binary, empty, or a located error.
+pub fn load(path: impl AsRef<Path>) -> Result<Scenario, ScenarioError> {
+    load_as(path)
+}
+
+/// [`load`] for any schema type.
+///
+/// # Errors
+/// As [`load`].
+pub fn load_as<T: ScenarioSpec>(path: impl AsRef<Path>) -> Result<Scenario<T>, ScenarioError> {
+    let path = path.as_ref();
+    let text = file::read_text_limited(path, MAX_SCENARIO_BYTES)?;
+    parse_as(&text, path)
+}
+
+/// Parses and checks scenario text; `origin` names it in errors and is the file relative
+/// table paths are resolved against.
+///
+/// # Errors
+/// As [`load`], less the file checks.
+pub fn parse(text: &str, origin: &Path) -> Result<Scenario, ScenarioError> {
+    parse_as(text, origin)
+}
+
+/// The built-in default scenario ([`DEFAULT_SCENARIO`]), checked.
+pub fn default_scenario() -> Scenario {
+    let mut s = parse(DEFAULT_SCENARIO, Path::new(DEFAULT_SCENARIO_NAME))
+        .unwrap_or_else(|e| panic!("the embedded default scenario is tested to load: {e}"));
+    s.source_path = None;
+    s
+}
+
+/// [`parse`] for any schema type.
+///
+/// # Errors
+/// As [`parse`].
+pub fn parse_as<T: ScenarioSpec>(text: &str, origin: &Path) -> Result<Scenario<T>, ScenarioError> {
+    let file = origin.display().to_string();
+    let at = |offset: usize, key: Option<String>, message: String| {
+        let (line, col) = line_col(text, offset);
+        ScenarioError::At(Located {
+            file: file.clone(),
+            line,
+            col,
+            key,
+            message,
+        })
+    };
+
+    // 1. TOML syntax, with every key's span kept for the messages below.
+    let (doc, syntax_errors) = DeTable::parse_recoverable(text);
+    let index = KeyIndex::new(doc.get_ref());
+    if let Some(e) = syntax_errors.first() {
+        let span = e.span().unwrap_or(0..0);
+        let key = index.path_at(&span).map(|p| p.to_string());
+        let message = format!("invalid TOML: {}", one_line(e.message()));
+        return Err(at(span.start, key, message));
+    }
+    if index.is_empty() {
+        return Err(ScenarioError::Empty { path: file });
+    }
+
+    // 2. The schema: unknown keys and names, types.
+    let spec: T = toml::from_str(text).map_err(|e| {
+        let span = e.span().unwrap_or(0..0);
+        let key = index.path_at(&span).map(|p| p.to_string());
+        at(span.start, key, message::rewrite(e.message()))
+    })?;
+
+    // 3. References outside the file: PSD names and table files.
+    let base_dir = origin.parent().unwrap_or(Path::new(""));
+    let spec = resolve_references(spec, base_dir).map_err(|bad| {
+        let path = KeyPath::parse(&bad.key);
+        let offset = index.offset_of(&path).unwrap_or(0);
+        at(offset, Some(bad.key).filter(|k| !k.is_empty()), bad.message)
+    })?;
+
+    // 4. The schema's own checks (ranges, consistency, the run's numerics).
+    spec.check().map_err(|m| {
+        let (path, rest) = split_key_path(&m);
+        let offset = path
+            .as_ref()
+            .and_then(|p| index.offset_of(p))
+            .unwrap_or(0);
+        at(offset, path.map(|p| p.to_string()), one_line(&rest))
+    })?;
+
+    Ok(Scenario {
+        spec,
+        source_path: Some(origin.to_path_buf()),
+        text: text.to_string(),
+    })
+}
+
+/// Checks `site.channels.*` references and rewrites table paths resolved against `base_dir`.
+fn resolve_references<T: ScenarioSpec>(spec: T, base_dir: &Path) -> Result<T, files::Bad> {
+    let internal = |message: String| files::Bad {
+        key: String::new(),
+        message,
+    };
+    let toml::Value::Table(mut doc) =
+        toml::Value::try_from(&spec).map_err(|e| internal(format!("re-reading the spec: {e}")))?
+    else {
+        return Ok(spec);
+    };
+    if !files::resolve_channels(&mut doc, base_dir)? {
+        return Ok(spec);
+    }
+    toml::Value::Table(doc)
+        .try_into()
+        .map_err(|e| internal(format!("re-reading the spec with resolved paths: {e}")))
+}
+
+/// Splits a check's message into its leading key path and the rest: "`run.step_s` must be …"
+/// → (`run.step_s`, "must be …"). Also takes an unquoted dotted path before a colon
+/// ("instrument.gyro: `tau_s` must be …" → `instrument.gyro.tau_s`), as the sensors' errors
+/// are wrapped.
+fn split_key_path(message: &str) -> (Option<KeyPath>, String) {
+    let mut path = KeyPath::default();
+    let mut rest = message.trim_start();
+    loop {
+        if let Some(after) = rest.strip_prefix('`')
+            && let Some(end) = after.find('`')
+            && is_key_path(&after[..end])
+        {
+            path.0.extend(KeyPath::parse(&after[..end]).0);
+            rest = after[end + 1..].trim_start_matches(':').trim_start();
+            continue;
+        }
+        if let Some((head, tail)) = rest.split_once(": ")
+            && head.contains('.')
+            && is_key_path(head)
+        {
+            path.0.extend(KeyPath::parse(head).0);
+            rest = tail.trim_start();
+            continue;
+        }
+        break;
+    }
+    if path.is_root() {
+        (None, message.to_string())
+    } else {
+        (Some(path), rest.to_string())
+    }
+}
+
+fn is_key_path(s: &str) -> bool {
+    !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.' | '[' | ']'))
+}
+
+fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// The spec as a TOML document: every field written (defaults included), tables in the
+/// schema's order, deterministic; parsing it gives the same spec back.
+///
+/// # Errors
+/// [`ScenarioError::Dump`] if the spec has a value TOML cannot hold (an integer above
+/// 2⁶³ − 1, e.g. a seed set in code; a parsed scenario never has one).
+pub fn dump<T: Serialize>(spec: &T) -> Result<String, ScenarioError> {
+    toml::to_string(spec).map_err(|e| ScenarioError::Dump(one_line(&e.to_string())))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn key_paths_are_split_off_check_messages() {
+        let (p, r) = split_key_path("`run.step_s` must be finite and > 0 (s), got -1");
+        assert_eq!(p.unwrap().to_string(), "run.step_s");
+        assert_eq!(r, "must be finite and > 0 (s), got -1");
+        let (p, r) = split_key_path("instrument.params.sensor: `tau_s` must be > 0");
+        assert_eq!(p.unwrap().to_string(), "instrument.params.sensor.tau_s");
+        assert_eq!(r, "must be > 0");
+        let (p, r) = split_key_path("site: no such site `x`");
+        assert!(p.is_none());
+        assert_eq!(r, "site: no such site `x`");
+    }
+}
