@@ -10,6 +10,8 @@
 //!   reduced by a test procedure ([`run`]).
 //! - `padsim synth`: ground-motion synthesis to CSV ([`synth`]).
 //! - `padsim psd`: PSD estimate of a CSV signal per 1/3-decade band beside a model ([`psd`]).
+//! - `padsim validate`: check scenario files ([`validate`]).
+//! - `padsim dump`: a scenario with every default written out ([`dump`]).
 //! - `padsim list-psds`: the built-in PSD models.
 
 use std::process::ExitCode;
@@ -17,9 +19,11 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 pub mod csv;
+pub mod dump;
 pub mod psd;
 pub mod run;
 pub mod synth;
+pub mod validate;
 
 /// padsim: time-domain simulator of inertial-sensor test platforms (Weinstock 1966).
 #[derive(Debug, Parser)]
@@ -40,6 +44,11 @@ pub enum Command {
     Synth(synth::SynthArgs),
     /// Estimate the PSD of a CSV signal per 1/3-decade band, optionally beside a model.
     Psd(psd::PsdArgs),
+    /// Check scenario files (strictly: unknown keys, bad values, the run's numerics) without
+    /// running them; prints `FILE: ok` or the file's one-line error for each.
+    Validate(validate::ValidateArgs),
+    /// Print a scenario as it will run: TOML with every default written out.
+    Dump(dump::DumpArgs),
     /// List the built-in PSD models.
     ListPsds,
 }
@@ -50,7 +59,9 @@ pub fn main() -> ExitCode {
     match dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {}", one_line(&e));
+            if e.downcast_ref::<Reported>().is_none() {
+                eprintln!("error: {}", one_line(&e));
+            }
             ExitCode::FAILURE
         }
     }
@@ -62,12 +73,34 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Command::Run(a) => run::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Psd(a) => psd::run(a),
+        Command::Validate(a) => validate::run(a),
+        Command::Dump(a) => dump::run(a),
         Command::ListPsds => {
             list_psds();
             Ok(())
         }
     }
 }
+
+/// A batch command's failure whose every item was already reported on its own line: [`main`]
+/// prints nothing more, only the exit code says so.
+#[derive(Debug)]
+pub struct Reported {
+    /// How many items failed.
+    pub failed: usize,
+    /// How many there were.
+    pub total: usize,
+    /// What an item is (e.g. "scenario").
+    pub what: &'static str,
+}
+
+impl std::fmt::Display for Reported {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} of {} {}s failed", self.failed, self.total, self.what)
+    }
+}
+
+impl std::error::Error for Reported {}
 
 /// An error and its causes on a single line: `outer: cause: root cause`.
 pub fn one_line(e: &anyhow::Error) -> String {

@@ -113,7 +113,10 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         assert!(matches!(
             read_text_limited(&dir, 100),
-            Err(ScenarioError::NotAFile { kind: "a directory", .. })
+            Err(ScenarioError::NotAFile {
+                kind: "a directory",
+                ..
+            })
         ));
         assert!(matches!(
             read_text_limited(&tmp("absent.toml"), 100),
@@ -123,12 +126,19 @@ mod tests {
         std::fs::write(&big, "#".repeat(101)).unwrap();
         assert!(matches!(
             read_text_limited(&big, 100),
-            Err(ScenarioError::TooLarge { size: 101, limit: 100, .. })
+            Err(ScenarioError::TooLarge {
+                size: 101,
+                limit: 100,
+                ..
+            })
         ));
         let nul = tmp("nul.toml");
         std::fs::write(&nul, b"[run]\n\0").unwrap();
         let e = read_text_limited(&nul, 100).unwrap_err().to_string();
-        assert!(e.ends_with("binary data, not a TOML scenario (a NUL byte at byte 6, line 2)"), "{e}");
+        assert!(
+            e.ends_with("binary data, not a TOML scenario (a NUL byte at byte 6, line 2)"),
+            "{e}"
+        );
         let latin1 = tmp("latin1.toml");
         std::fs::write(&latin1, b"# caf\xe9\n").unwrap();
         let e = read_text_limited(&latin1, 100).unwrap_err().to_string();
@@ -145,7 +155,10 @@ mod tests {
         if dev.exists() {
             assert!(matches!(
                 read_text_limited(dev, 100),
-                Err(ScenarioError::NotAFile { kind: "a character device", .. })
+                Err(ScenarioError::NotAFile {
+                    kind: "a character device",
+                    ..
+                })
             ));
         }
     }

@@ -106,7 +106,10 @@ mod tests {
     fn builtin_names_are_checked_with_a_suggestion() {
         assert!(check_builtin("weinstock-accel").is_ok());
         let e = check_builtin("weinstok-accel").unwrap_err();
-        assert!(e.starts_with("unknown PSD `weinstok-accel`, expected one of `"), "{e}");
+        assert!(
+            e.starts_with("unknown PSD `weinstok-accel`, expected one of `"),
+            "{e}"
+        );
         assert!(e.ends_with("did you mean `weinstock-accel`?"), "{e}");
     }
 }

@@ -172,10 +172,7 @@ pub fn parse_as<T: ScenarioSpec>(text: &str, origin: &Path) -> Result<Scenario<T
     // 4. The schema's own checks (ranges, consistency, the run's numerics).
     spec.check().map_err(|m| {
         let (path, rest) = split_key_path(&m);
-        let offset = path
-            .as_ref()
-            .and_then(|p| index.offset_of(p))
-            .unwrap_or(0);
+        let offset = path.as_ref().and_then(|p| index.offset_of(p)).unwrap_or(0);
         at(offset, path.map(|p| p.to_string()), one_line(&rest))
     })?;
 

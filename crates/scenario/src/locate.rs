@@ -276,7 +276,10 @@ mod tests {
             ix.path_at(&(psd..psd + 3)).unwrap().to_string(),
             "site.channels.accel_x.psd"
         );
-        assert!(ix.path_at(&(0..0)).is_none(), "an empty span is the document's");
+        assert!(
+            ix.path_at(&(0..0)).is_none(),
+            "an empty span is the document's"
+        );
     }
 
     #[test]

@@ -159,7 +159,9 @@ mod tests {
 
     #[test]
     fn unknown_keys_get_the_list_and_a_suggestion() {
-        let m = rewrite("unknown field `duraton_s`, expected one of `duration_s`, `warmup_s`, `step_s`");
+        let m = rewrite(
+            "unknown field `duraton_s`, expected one of `duration_s`, `warmup_s`, `step_s`",
+        );
         assert_eq!(
             m,
             "unknown key, expected one of `duration_s`, `warmup_s`, `step_s`; did you mean `duration_s`?"
@@ -174,8 +176,12 @@ mod tests {
 
     #[test]
     fn unknown_names_get_a_suggestion() {
-        let m = rewrite("unknown variant `mit-level-vail`, expected `mit-level-vial` or `bare-floor`");
-        assert!(m.starts_with("unknown name `mit-level-vail`, expected"), "{m}");
+        let m =
+            rewrite("unknown variant `mit-level-vail`, expected `mit-level-vial` or `bare-floor`");
+        assert!(
+            m.starts_with("unknown name `mit-level-vail`, expected"),
+            "{m}"
+        );
         assert!(m.ends_with("did you mean `mit-level-vial`?"), "{m}");
     }
 
