@@ -51,7 +51,7 @@ pub use files::MAX_TABLE_BYTES;
 pub use locate::{KeyIndex, KeyPath, line_col};
 pub use message::suggest;
 
-use padsim_testbench::RunSpec;
+pub use padsim_testbench::RunSpec;
 
 /// The default job's scenario (`scenarios/default.toml`, embedded): `mit-level-vial` beside
 /// `bare-floor` at the reference site, the gyro with its input axis east under the

@@ -1,0 +1,314 @@
+//! Property tests: whatever the input — random bytes, near-miss edits of a good scenario,
+//! documents built from the schema's own keys with random values of any type — `parse` never
+//! panics, every error is one line that starts with the file's name, and every spec it accepts
+//! dumps to a document that parses back to the same spec and the same dump.
+
+use std::path::Path;
+
+use padsim_scenario::{RunSpec, ScenarioError, dump, parse};
+use proptest::prelude::*;
+use toml::{Table, Value};
+
+const ORIGIN: &str = "prop.toml";
+
+/// Cases per property: enough to reach every key with every kind of value over a few runs,
+/// and a few seconds in release.
+const CASES: u32 = 192;
+
+/// The checks every outcome must pass; on success the dump round trip.
+fn check_outcome(text: &str) -> Result<(), TestCaseError> {
+    match parse(text, Path::new(ORIGIN)) {
+        Ok(s) => {
+            let once = dump(&s.spec).map_err(|e| TestCaseError::fail(e.to_string()))?;
+            let back = parse(&once, Path::new(ORIGIN))
+                .map_err(|e| TestCaseError::fail(format!("the dump does not parse: {e}\n{once}")))?;
+            prop_assert_eq!(&back.spec, &s.spec);
+            let twice = dump(&back.spec).map_err(|e| TestCaseError::fail(e.to_string()))?;
+            prop_assert_eq!(twice, once);
+        }
+        Err(e) => {
+            let line = e.to_string();
+            prop_assert!(!line.contains('\n'), "not one line: {line}");
+            prop_assert!(line.starts_with(ORIGIN), "does not name the file: {line}");
+            if let ScenarioError::At(at) = &e {
+                let lines = text.lines().count().max(1);
+                prop_assert!(at.line >= 1 && at.line <= lines + 1, "line {} of {lines}", at.line);
+                prop_assert!(at.col >= 1);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Every key the schema has, in a document: the default spec with every registered design
+/// compared, every procedure listed and every channel overridden, serialised.
+fn full_document() -> Table {
+    let mut spec = RunSpec::default();
+    spec.compare = padsim_platforms::Design::NAMES
+        .iter()
+        .filter_map(|n| padsim_platforms::Design::by_name(n))
+        .collect();
+    spec.procedure = padsim_testbench::Procedure::NAMES
+        .iter()
+        .filter_map(|n| padsim_testbench::Procedure::by_name(n))
+        .collect();
+    let mut doc: Table = toml::from_str(&dump(&spec).unwrap()).unwrap();
+    let channels: Table = ["accel_x", "accel_y", "accel_z", "tilt_x", "tilt_y", "azimuth_z"]
+        .iter()
+        .map(|c| {
+            let mut t = Table::new();
+            t.insert("psd".into(), Value::String("weinstock-accel".into()));
+            t.insert("table".into(), Value::String("table.csv".into()));
+            t.insert("unit".into(), Value::String("g".into()));
+            t.insert("off".into(), Value::Boolean(false));
+            t.insert("scale".into(), Value::Float(1.0));
+            (c.to_string(), Value::Table(t))
+        })
+        .collect();
+    if let Some(Value::Table(site)) = doc.get_mut("site") {
+        site.insert("channels".into(), Value::Table(channels));
+    }
+    doc
+}
+
+/// Every path (a list of keys and indices) of a document, tables and leaves alike.
+fn paths(v: &Value, at: &mut Vec<PathStep>, out: &mut Vec<Vec<PathStep>>) {
+    match v {
+        Value::Table(t) => {
+            for (k, x) in t {
+                at.push(PathStep::Key(k.clone()));
+                out.push(at.clone());
+                paths(x, at, out);
+                at.pop();
+            }
+        }
+        Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                at.push(PathStep::Index(i));
+                out.push(at.clone());
+                paths(x, at, out);
+                at.pop();
+            }
+        }
+        _ => {}
+    }
+}
+
+#[derive(Clone, Debug)]
+enum PathStep {
+    Key(String),
+    Index(usize),
+}
+
+fn get_mut<'a>(v: &'a mut Value, path: &[PathStep]) -> Option<&'a mut Value> {
+    let mut v = v;
+    for step in path {
+        v = match (step, v) {
+            (PathStep::Key(k), Value::Table(t)) => t.get_mut(k)?,
+            (PathStep::Index(i), Value::Array(a)) => a.get_mut(*i)?,
+            _ => return None,
+        };
+    }
+    Some(v)
+}
+
+/// What to do to a document.
+#[derive(Clone, Debug)]
+enum Mutation {
+    /// Set the value at path number `n` (modulo the number of paths).
+    Set(usize, Value),
+    /// Remove the key (or array element) at path number `n`.
+    Remove(usize),
+    /// Rename the key at path number `n`.
+    Rename(usize, String),
+    /// Add a key to the table at (or holding) path number `n`.
+    Add(usize, String, Value),
+}
+
+fn apply(doc: &mut Value, m: &Mutation) {
+    let mut all = Vec::new();
+    paths(doc, &mut Vec::new(), &mut all);
+    if all.is_empty() {
+        return;
+    }
+    let pick = |n: usize| all[n % all.len()].clone();
+    match m {
+        Mutation::Set(n, value) => {
+            if let Some(slot) = get_mut(doc, &pick(*n)) {
+                *slot = value.clone();
+            }
+        }
+        Mutation::Remove(n) | Mutation::Rename(n, _) => {
+            let path = pick(*n);
+            let (last, parent) = path.split_last().unwrap();
+            let Some(parent) = get_mut(doc, parent) else {
+                return;
+            };
+            match (last, parent) {
+                (PathStep::Key(k), Value::Table(t)) => {
+                    if let Some(v) = t.remove(k)
+                        && let Mutation::Rename(_, new) = m
+                    {
+                        t.insert(new.clone(), v);
+                    }
+                }
+                (PathStep::Index(i), Value::Array(a)) if *i < a.len() => {
+                    a.remove(*i);
+                }
+                _ => {}
+            }
+        }
+        Mutation::Add(n, key, value) => {
+            let path = pick(*n);
+            if let Some(Value::Table(t)) = get_mut(doc, &path) {
+                t.insert(key.clone(), value.clone());
+            } else if let Some(Value::Table(t)) = get_mut(doc, &path[..path.len() - 1]) {
+                t.insert(key.clone(), value.clone());
+            }
+        }
+    }
+}
+
+/// Names the schema knows (so a random string often hits a valid or near-valid one).
+fn names() -> Vec<String> {
+    let mut v: Vec<String> = padsim_platforms::Design::NAMES
+        .iter()
+        .chain(padsim_testbench::Procedure::NAMES)
+        .chain(padsim_testbench::Instrument::NAMES)
+        .chain(padsim_spectra::builtin_names())
+        .map(|s| s.to_string())
+        .collect();
+    v.extend(["rk4", "euler", "reference", "", "table.csv"].map(String::from));
+    v
+}
+
+fn scalar() -> impl Strategy<Value = Value> {
+    let names = names();
+    prop_oneof![
+        prop_oneof![
+            Just(f64::NAN),
+            Just(f64::INFINITY),
+            Just(f64::NEG_INFINITY),
+            Just(0.0),
+            Just(-0.0),
+            Just(f64::MAX),
+            Just(-f64::MAX),
+            Just(f64::MIN_POSITIVE),
+            Just(5e-324),
+            Just(1e-300),
+            Just(1e300),
+            -1e3..1e6f64,
+            any::<f64>(),
+        ]
+        .prop_map(Value::Float),
+        prop_oneof![
+            Just(i64::MAX),
+            Just(i64::MIN),
+            Just(0i64),
+            -5..200i64,
+            any::<i64>()
+        ]
+        .prop_map(Value::Integer),
+        any::<bool>().prop_map(Value::Boolean),
+        proptest::sample::select(names).prop_map(Value::String),
+        "\\PC{0,16}".prop_map(Value::String),
+    ]
+}
+
+fn value() -> impl Strategy<Value = Value> {
+    prop_oneof![
+        6 => scalar(),
+        1 => proptest::collection::vec(scalar(), 0..4).prop_map(Value::Array),
+        1 => proptest::collection::btree_map("[a-z_]{1,8}", scalar(), 0..3)
+            .prop_map(|m| Value::Table(m.into_iter().collect())),
+    ]
+}
+
+fn key() -> impl Strategy<Value = String> {
+    prop_oneof![
+        "[a-z_]{1,12}",
+        proptest::sample::select(vec![
+            "name", "params", "step_s", "seed", "psd", "table", "off", "scale", "enabled",
+            "duration_s", "taus_s",
+        ])
+        .prop_map(String::from),
+        "\\PC{1,8}",
+    ]
+}
+
+fn mutation() -> impl Strategy<Value = Mutation> {
+    prop_oneof![
+        4 => (any::<usize>(), value()).prop_map(|(n, v)| Mutation::Set(n, v)),
+        2 => any::<usize>().prop_map(Mutation::Remove),
+        1 => (any::<usize>(), key()).prop_map(|(n, k)| Mutation::Rename(n, k)),
+        1 => (any::<usize>(), key(), value()).prop_map(|(n, k, v)| Mutation::Add(n, k, v)),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: CASES, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..512)) {
+        check_outcome(&String::from_utf8_lossy(&bytes))?;
+    }
+
+    #[test]
+    fn random_text_after_a_header_never_panics(tail in "\\PC{0,200}") {
+        check_outcome(&format!("[run]\n{tail}"))?;
+        check_outcome(&format!("[[procedure]]\nname = {tail}"))?;
+    }
+
+    #[test]
+    fn edits_of_a_good_scenario_never_panic(
+        cut in any::<usize>(),
+        len in 0usize..40,
+        insert in "\\PC{0,6}",
+    ) {
+        let good = dump(&RunSpec::default()).unwrap();
+        let mut at = cut % (good.len() + 1);
+        while !good.is_char_boundary(at) {
+            at -= 1;
+        }
+        let mut end = (at + len).min(good.len());
+        while !good.is_char_boundary(end) {
+            end -= 1;
+        }
+        let edited = format!("{}{}{}", &good[..at], insert, &good[end..]);
+        check_outcome(&edited)?;
+    }
+
+    #[test]
+    fn schema_documents_with_random_values_never_panic(
+        mutations in proptest::collection::vec(mutation(), 1..6),
+    ) {
+        let mut doc = Value::Table(full_document());
+        for m in &mutations {
+            apply(&mut doc, m);
+        }
+        // toml cannot write every shape (e.g. a table inside a mixed array); those documents
+        // cannot be written by anyone either.
+        if let Ok(text) = toml::to_string(&doc) {
+            check_outcome(&text)?;
+        }
+    }
+
+    #[test]
+    fn random_valid_specs_round_trip(
+        seed in 0..i64::MAX as u64,
+        step_s in 1e-4..0.01f64,
+        duration_s in 1e3..1e6f64,
+        latitude_deg in -90.0..90.0f64,
+        azimuth_deg in -720.0..720.0f64,
+    ) {
+        let text = format!(
+            "[run]\nseed = {seed}\nstep_s = {step_s:?}\nduration_s = {duration_s:?}\n\
+             [site]\nlatitude_deg = {latitude_deg:?}\n\
+             [instrument]\nname = \"gyro\"\n[instrument.params]\ninput_axis_azimuth_deg = {azimuth_deg:?}\n"
+        );
+        let s = parse(&text, Path::new(ORIGIN))
+            .map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
+        prop_assert_eq!(s.spec.run.seed, seed);
+        check_outcome(&text)?;
+    }
+}
