@@ -205,7 +205,7 @@ fn resolve_references<T: ScenarioSpec>(spec: T, base_dir: &Path) -> Result<T, fi
 /// Splits a check's message into its leading key path and the rest: "`run.step_s` must be …"
 /// → (`run.step_s`, "must be …"). Also takes an unquoted dotted path before a colon
 /// ("instrument.gyro: `tau_s` must be …" → `instrument.gyro.tau_s`), as the sensors' errors
-/// are wrapped.
+/// are wrapped, and a wrapped "parameter `p`" after the path (a design's own error).
 fn split_key_path(message: &str) -> (Option<KeyPath>, String) {
     let mut path = KeyPath::default();
     let mut rest = message.trim_start();
@@ -227,6 +227,15 @@ fn split_key_path(message: &str) -> (Option<KeyPath>, String) {
             continue;
         }
         break;
+    }
+    // A wrapped parameter error ("`platform.params` design `x`: parameter `loop_gain_per_s` must
+    // be …") is about that parameter inside the path.
+    if !path.is_root()
+        && let Some(i) = rest.find("parameter `")
+        && let Some(end) = rest[i + 11..].find('`')
+        && is_key_path(&rest[i + 11..i + 11 + end])
+    {
+        path.0.extend(KeyPath::parse(&rest[i + 11..i + 11 + end]).0);
     }
     if path.is_root() {
         (None, message.to_string())
@@ -267,6 +276,14 @@ mod tests {
         let (p, r) = split_key_path("instrument.params.sensor: `tau_s` must be > 0");
         assert_eq!(p.unwrap().to_string(), "instrument.params.sensor.tau_s");
         assert_eq!(r, "must be > 0");
+        let (p, r) = split_key_path(
+            "`platform.params` design `mit-level-vial`: parameter `loop_gain_per_s` must be > 0",
+        );
+        assert_eq!(p.unwrap().to_string(), "platform.params.loop_gain_per_s");
+        assert_eq!(
+            r,
+            "design `mit-level-vial`: parameter `loop_gain_per_s` must be > 0"
+        );
         let (p, r) = split_key_path("site: no such site `x`");
         assert!(p.is_none());
         assert_eq!(r, "site: no such site `x`");
