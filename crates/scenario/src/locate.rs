@@ -138,7 +138,8 @@ impl KeyIndex {
     }
 
     /// The key path whose key or value is the smallest span containing `span` (the key a
-    /// deserialisation error at `span` is about), or `None` if no key contains it.
+    /// deserialisation error at `span` is about), or `None` if no key contains it or the span
+    /// is empty (the document's own).
     pub fn path_at(&self, span: &Range<usize>) -> Option<&KeyPath> {
         if span.is_empty() {
             // toml gives the document itself an empty span (e.g. a missing top-level key).
@@ -223,7 +224,11 @@ pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
     let before = &text[..offset];
     let line = before.bytes().filter(|&b| b == b'\n').count() + 1;
     let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    let col = before[line_start..].chars().count() + 1;
+    let mut col = before[line_start..].chars().count() + 1;
+    if line == 1 && before.starts_with('\u{feff}') {
+        // A byte-order mark is not a column.
+        col -= 1;
+    }
     (line, col)
 }
 
@@ -286,5 +291,6 @@ mod tests {
     fn columns_count_characters() {
         assert_eq!(line_col("ab\nδδx", 3 + 4), (2, 3));
         assert_eq!(line_col("", 10), (1, 1));
+        assert_eq!(line_col("\u{feff}[run]", 3), (1, 1));
     }
 }
