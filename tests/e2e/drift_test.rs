@@ -8,14 +8,16 @@ use padsim_testbench::{RunReport, RunSpec, run};
 /// Table I, τ = 10 s column (millideg/hr), bands 0–1e-5, …, 10–100 Hz; total 51.
 const TABLE_I_10S: [f64; 8] = padsim_spectra::reference::TABLE_I[0].band_millideg_per_hr;
 const TABLE_I_10S_TOTAL: f64 = padsim_spectra::reference::TABLE_I[0].total_millideg_per_hr;
+/// The metric of the default drift test.
+const TAU_10S: &str = "gyro-drift-filter/tau_10s";
 
 fn six_hours(design: &str) -> RunReport {
     let mut spec = RunSpec {
-        design: Design::by_name(design).unwrap(),
+        platform: Design::named(design).unwrap(),
         ..Default::default()
     };
-    spec.settings.duration_s = 6.0 * 3600.0 + 600.0;
-    spec.settings.warmup_s = 600.0;
+    spec.run.duration_s = 6.0 * 3600.0 + 600.0;
+    spec.run.warmup_s = 600.0;
     run(&spec).unwrap()
 }
 
@@ -37,7 +39,7 @@ fn check_within_statistical_error(r: &RunReport) {
     }
     // For the indicated error the standard error is small enough for the comparison to mean
     // something (the tilts' red spectra leave them uncertain by tens of percent in 6 h).
-    let m = r.metric("indicated_error_rms").unwrap();
+    let m = r.metric(TAU_10S).unwrap();
     assert!(m.std_error < 0.03 * m.predicted.unwrap(), "{m:?}");
 }
 
@@ -47,7 +49,7 @@ fn bare_floor_indicated_error_equals_prediction_within_statistical_error() {
     check_within_statistical_error(&r);
     // The full-spectrum prediction against Table I's 51 millideg/hr (±35 %, NOTES.md).
     let full = r
-        .prediction("indicated_error_rms_full_spectrum")
+        .prediction(&format!("{TAU_10S}/ground_full_spectrum"))
         .unwrap()
         .value;
     println!(
@@ -56,7 +58,7 @@ fn bare_floor_indicated_error_equals_prediction_within_statistical_error() {
     );
     assert!((full / TABLE_I_10S_TOTAL - 1.0).abs() <= 0.35, "{full}");
     // Per band, each cell within ±35 % of Table I.
-    let bands = r.band_table("indicated_error").unwrap();
+    let bands = r.band_table(TAU_10S).unwrap();
     for (row, t1) in bands.rows.iter().zip(TABLE_I_10S) {
         assert!(
             (row.rms / t1 - 1.0).abs() <= 0.35,
@@ -81,8 +83,8 @@ fn mit_platform_is_better_below_the_loop_and_worse_near_its_resonance() {
     let mit = six_hours_prediction("mit-level-vial");
     let bare = six_hours_prediction("bare-floor");
     let (m, b) = (
-        mit.band_table("indicated_error").unwrap(),
-        bare.band_table("indicated_error").unwrap(),
+        mit.band_table(TAU_10S).unwrap(),
+        bare.band_table(TAU_10S).unwrap(),
     );
     for (rm, rb) in m.rows.iter().zip(&b.rows) {
         println!(
@@ -110,11 +112,14 @@ fn mit_platform_is_better_below_the_loop_and_worse_near_its_resonance() {
 /// A report whose run is negligible (the band tables are predictions of the full spectrum).
 fn six_hours_prediction(design: &str) -> RunReport {
     let mut spec = RunSpec {
-        design: Design::by_name(design).unwrap(),
+        platform: Design::named(design).unwrap(),
+        procedure: vec![padsim_testbench::Procedure::GyroDriftFilter(
+            Default::default(),
+        )],
         ..Default::default()
     };
-    spec.settings.duration_s = 20.0;
-    spec.settings.warmup_s = 10.0;
+    spec.run.duration_s = 200.0;
+    spec.run.warmup_s = 50.0;
     run(&spec).unwrap()
 }
 
@@ -126,21 +131,23 @@ fn coarse_ground_stream_is_predicted_through_its_interpolation_and_images() {
     // independent realisations (seeds 1–6) of 6 h each, so that the mean's standard error,
     // σ/√6, resolves the difference.
     use padsim_ground::{GroundSynth, Site};
-    use padsim_testbench::predict;
     use padsim_testbench::predict::finite_run_weight;
+    use padsim_testbench::{Signal, predict};
     const SEEDS: u64 = 6;
     let mut spec = RunSpec {
-        design: Design::by_name("bare-floor").unwrap(),
+        platform: Design::named("bare-floor").unwrap(),
+        procedure: vec![padsim_testbench::Procedure::GyroDriftFilter(
+            Default::default(),
+        )],
         ..Default::default()
     };
-    spec.settings.duration_s = 6.0 * 3600.0 + 600.0;
-    spec.settings.ground_rate_hz = 10.0;
-    spec.settings.step_s = 0.02;
+    spec.run.duration_s = 6.0 * 3600.0 + 600.0;
+    spec.run.ground_rate_hz = 10.0;
     let (mut sum, mut predicted, mut se, mut measured_s) = (0.0, 0.0, 0.0, 0.0);
     for seed in 1..=SEEDS {
-        spec.settings.seed = seed;
+        spec.run.seed = seed;
         let r = run(&spec).unwrap();
-        let m = r.metric("indicated_error_rms").unwrap();
+        let m = r.metric(TAU_10S).unwrap();
         println!(
             "seed {seed}: {:.3} ± {:.3} millideg/hr (z {:+.2})",
             m.simulated,
@@ -156,21 +163,24 @@ fn coarse_ground_stream_is_predicted_through_its_interpolation_and_images() {
     let se_mean = se / (SEEDS as f64).sqrt();
     let site = Site::reference();
     let synth = GroundSynth::new(&site, 10.0, 1).unwrap();
-    let pred = predict(&spec, &site, &synth).unwrap();
+    let pred = predict(&spec, &site, &synth, &[]).unwrap();
+    let full = pred.ground_full(Signal::IndicatedError).unwrap();
+    let tau = 10.0;
     let naive: Vec<f64> = pred
         .grid
         .f_hz
         .iter()
-        .zip(&pred.full[0])
+        .zip(&full)
         .map(|(f, s)| {
             if *f <= 5.0 {
                 s * finite_run_weight(*f, measured_s)
+                    / (1.0 + (2.0 * std::f64::consts::PI * f * tau).powi(2))
             } else {
                 0.0
             }
         })
         .collect();
-    let naive = pred.grid.integrate_all(&naive).sqrt();
+    let naive = pred.grid.integrate_all(&naive).sqrt() / padsim_testbench::MILLIDEG_PER_HR_RAD_S;
     let (z, z_naive) = ((mean - predicted) / se_mean, (mean - naive) / se_mean);
     println!(
         "ground at 10 Hz, mean of {SEEDS} runs {mean:.3} ± {se_mean:.3}: predicted {predicted:.3} (z {z:+.2}); \

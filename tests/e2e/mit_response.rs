@@ -6,8 +6,8 @@ use padsim_dynamics::{Integrator, NoObserver, SimOptions, frequency_response, li
 use padsim_platforms::blocks::catmull_rom_spectrum;
 use padsim_platforms::frame::{ARCSEC_RAD, TILT_X, TILT_Y};
 use padsim_platforms::{
-    ATTITUDE_OUTPUT, GROUND_ATTITUDE_INPUT, GROUND_BLOCK, GroundEntry, MitLevelVialParams,
-    SignalStream, mit_level_vial,
+    ATTITUDE_OUTPUT, Design, GROUND_ATTITUDE_INPUT, GROUND_BLOCK, GroundEntry, MitLevelVialParams,
+    SignalStream,
 };
 
 /// Offset of exported input / output `name` in the stacked vectors of the linear model.
@@ -31,7 +31,8 @@ fn simulated_gain(p: &MitLevelVialParams, axis: usize, f_hz: f64) -> (f64, f64) 
     // a step that divides the period, near 0.05 s
     let steps_per_period = (period / 0.05).round();
     let h = period / steps_per_period;
-    let pd = mit_level_vial(p, GroundEntry::Stream)
+    let pd = Design::MitLevelVial(p.clone())
+        .build(GroundEntry::Stream)
         .unwrap()
         .build()
         .unwrap();
@@ -73,7 +74,8 @@ fn simulated_gain(p: &MitLevelVialParams, axis: usize, f_hz: f64) -> (f64, f64) 
 #[test]
 fn simulated_delta_over_theta_equals_linear_analysis_to_the_integration_error() {
     let p = MitLevelVialParams::default();
-    let pd = mit_level_vial(&p, GroundEntry::Exported)
+    let pd = Design::MitLevelVial(p.clone())
+        .build(GroundEntry::Exported)
         .unwrap()
         .build()
         .unwrap();

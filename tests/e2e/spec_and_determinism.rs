@@ -5,17 +5,17 @@ use padsim_testbench::{RunSpec, run};
 
 fn short(design: &str) -> RunSpec {
     let mut spec = RunSpec {
-        design: Design::by_name(design).unwrap(),
+        platform: Design::named(design).unwrap(),
         ..Default::default()
     };
-    spec.settings.duration_s = 1500.0;
-    spec.settings.warmup_s = 300.0;
+    spec.run.duration_s = 1500.0;
+    spec.run.warmup_s = 300.0;
     spec
 }
 
 #[test]
 fn same_spec_and_seed_give_bit_identical_metrics() {
-    for d in ["mit-level-vial", "bare-floor"] {
+    for &d in Design::NAMES {
         let spec = short(d);
         let a = run(&spec).unwrap();
         let b = run(&spec).unwrap();
@@ -45,7 +45,7 @@ fn same_spec_and_seed_give_bit_identical_metrics() {
         );
         // Another seed is another realisation.
         let mut other = spec.clone();
-        other.settings.seed += 1;
+        other.run.seed += 1;
         let c = run(&other).unwrap();
         assert_ne!(a.metrics[0].simulated, c.metrics[0].simulated);
     }
@@ -69,7 +69,7 @@ fn report_round_trips_and_records_the_full_spec() {
     assert_eq!(recorded, spec);
     assert_eq!(r.metadata.design, "bare-floor");
     // One sample per step after the warm-up.
-    let s = &spec.settings;
+    let s = &spec.run;
     let samples = ((s.duration_s - s.warmup_s) / s.step_s).round() as u64;
     assert_eq!(r.metadata.samples, samples);
     assert_eq!(r.metadata.steps, (s.duration_s / s.step_s).round() as u64);
@@ -83,17 +83,17 @@ fn report_round_trips_and_records_the_full_spec() {
 
 #[test]
 fn spec_is_strict_and_errors_name_the_key() {
-    let e = serde_json::from_str::<RunSpec>(r#"{"settings": {"duraton_s": 10}}"#)
+    let e = serde_json::from_str::<RunSpec>(r#"{"run": {"duraton_s": 10}}"#)
         .unwrap_err()
         .to_string();
     assert!(e.contains("duraton_s"), "{e}");
     let e = serde_json::from_str::<RunSpec>(
-        r#"{"design": {"name": "mit-level-vial", "params": {"vial": {"tau": 1}}}}"#,
+        r#"{"platform": {"name": "mit-level-vial", "params": {"vial": {"tau": 1}}}}"#,
     )
     .unwrap_err()
     .to_string();
     assert!(e.contains("tau"), "{e}");
-    let e = serde_json::from_str::<RunSpec>(r#"{"design": {"name": "granite-block"}}"#)
+    let e = serde_json::from_str::<RunSpec>(r#"{"platform": {"name": "granite-block"}}"#)
         .unwrap_err()
         .to_string();
     assert!(e.contains("granite-block"), "{e}");
@@ -101,13 +101,8 @@ fn spec_is_strict_and_errors_name_the_key() {
     assert_eq!(spec.site.name, "reference");
 
     let mut spec = short("bare-floor");
-    spec.settings.step_s = -1.0;
-    assert!(
-        run(&spec)
-            .unwrap_err()
-            .to_string()
-            .contains("settings.step_s")
-    );
+    spec.run.step_s = -1.0;
+    assert!(run(&spec).unwrap_err().to_string().contains("run.step_s"));
     let mut spec = short("bare-floor");
     spec.site.latitude_deg = 91.0;
     assert!(
@@ -121,48 +116,103 @@ fn spec_is_strict_and_errors_name_the_key() {
     let e = run(&spec).unwrap_err().to_string();
     assert!(e.contains("atlantis") && e.contains("reference"), "{e}");
     let mut spec = short("bare-floor");
-    spec.settings.step_s = 0.1; // the gyro's 10-Hz rate loop needs RK4 steps below ~0.044 s
+    spec.run.step_s = 0.1; // the gyro's 10-Hz rate loop needs RK4 steps below ~0.044 s
     let e = run(&spec).unwrap_err().to_string();
     assert!(e.contains("step_s"), "{e}");
     let mut spec = short("bare-floor");
-    spec.instrument.gyro.time_constant_s = 0.0;
+    let padsim_testbench::Instrument::Gyro(g) = &mut spec.instrument else {
+        unreachable!("the default instrument")
+    };
+    g.sensor.time_constant_s = 0.0;
     let e = run(&spec).unwrap_err().to_string();
     assert!(
-        e.contains("instrument.gyro") && e.contains("time_constant_s"),
+        e.contains("instrument.params.sensor") && e.contains("time_constant_s"),
         "{e}"
     );
     let mut spec = short("bare-floor");
-    spec.settings.duration_s = 100.0;
+    spec.run.duration_s = 100.0;
     assert!(
         run(&spec)
             .unwrap_err()
             .to_string()
-            .contains("settings.duration_s")
+            .contains("run.duration_s")
     );
 }
 
 #[test]
-fn noisy_instrument_has_no_prediction_and_a_batch_means_error() {
-    // With the gyro's angle random walk on, the diagram is no longer what the prediction
-    // models: `predicted` is null and `std_error` comes from the run's own batches.
+fn stable_but_inaccurate_step_is_refused_with_the_largest_accurate_step() {
+    // 0.03 s passes the RK4 stability check of the gyro's 10-Hz rate loop (limit ~0.044 s)
+    // but misplaces its pole by ~10 % (stage 1 reported an error three times its prediction).
     let mut spec = short("bare-floor");
-    spec.instrument.gyro.arw_deg_per_sqrt_hr = 1e-4;
+    spec.run.step_s = 0.03;
+    spec.run.ground_rate_hz = 25.0;
+    let e = padsim_testbench::check_before_run(&spec)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("run.step_s") && e.contains("too coarse") && e.contains("largest accurate step"),
+        "{e}"
+    );
+    // The step it names passes, a slightly longer one does not.
+    let h: f64 = e
+        .rsplit("largest accurate step is ")
+        .next()
+        .and_then(|t| t.trim_end_matches(" s").parse().ok())
+        .unwrap();
+    assert!(h > 0.01 && h < 0.03, "{h}");
+    spec.run.step_s = h * 0.999;
+    spec.run.ground_rate_hz = 1.0 / spec.run.step_s;
+    padsim_testbench::check_before_run(&spec).unwrap();
+    spec.run.step_s = h * 1.01;
+    spec.run.ground_rate_hz = 1.0 / spec.run.step_s;
+    assert!(padsim_testbench::check_before_run(&spec).is_err());
+    // A looser bound, explicitly asked for, accepts 0.03 s.
+    spec.run.step_s = 0.03;
+    spec.run.ground_rate_hz = 25.0;
+    spec.run.max_pole_error = 0.5;
+    padsim_testbench::check_before_run(&spec).unwrap();
+}
+
+#[test]
+fn quantised_vial_has_no_prediction_and_a_batch_means_error() {
+    // A quantising vial makes the diagram nonlinear: `predicted` is null and `std_error` comes
+    // from the run's own batches.
+    let mut spec = short("mit-level-vial");
+    let Design::MitLevelVial(p) = &mut spec.platform else {
+        unreachable!("asked for")
+    };
+    p.vial.resolution_arcsec = 0.1;
     assert!(!padsim_testbench::is_linear(&spec));
     let r = run(&spec).unwrap();
-    let m = r.metric("indicated_error_rms").unwrap();
+    let m = r.metric("gyro-drift-filter/tau_10s").unwrap();
     assert!(m.predicted.is_none());
     assert!(m.std_error.is_finite() && m.std_error > 0.0, "{m:?}");
     let j = serde_json::to_value(m).unwrap();
     assert!(j["predicted"].is_null());
-    // The shortest run the spec accepts still has a finite batch-means error.
-    let s = &mut spec.settings;
-    s.duration_s = s.warmup_s + (2 * padsim_testbench::stats::BATCHES + 2) as f64 * s.step_s;
+}
+
+#[test]
+fn noisy_gyro_is_still_predicted() {
+    // Every noise term is a disturbance the linear analysis sees.
+    let mut spec = short("bare-floor");
+    let padsim_testbench::Instrument::Gyro(g) = &mut spec.instrument else {
+        unreachable!("the default instrument")
+    };
+    g.sensor.arw_deg_per_sqrt_hr = 1e-3;
+    g.sensor.rrw_deg_per_hr_per_sqrt_hr = 1e-3;
+    g.sensor.pickoff_noise_rad_per_sqrt_hz = 1e-6;
+    g.sensor.bias_instability_deg_per_hr = 1e-3;
+    assert!(padsim_testbench::is_linear(&spec));
     let r = run(&spec).unwrap();
     for m in &r.metrics {
-        assert!(m.std_error.is_finite(), "{m:?}");
+        assert!(m.predicted.is_some(), "{m:?}");
     }
-    // 20 steps would leave 15 batches of one sample (no batch-means error): refused.
-    spec.settings.duration_s = spec.settings.warmup_s + 20.0 * spec.settings.step_s;
-    let e = run(&spec).unwrap_err().to_string();
-    assert!(e.contains("settings.duration_s"), "{e}");
+    for d in [
+        "gyro/arw",
+        "gyro/rrw",
+        "gyro/pickoff",
+        "gyro/bias_instability",
+    ] {
+        assert!(r.metadata.sources.iter().any(|s| s == d), "{d}");
+    }
 }

@@ -4,12 +4,13 @@
 use padsim_dynamics::{Integrator, SimOptions};
 use padsim_platforms::frame::ARCSEC_RAD;
 use padsim_platforms::{
-    ATTITUDE_OUTPUT, GROUND_BLOCK, GroundEntry, MitLevelVialParams, WalkerTransient, mit_level_vial,
+    ATTITUDE_OUTPUT, Design, GROUND_BLOCK, GroundEntry, MitLevelVialParams, WalkerTransient,
 };
 
 /// δx(t) of the MIT platform under the transient, sampled every step (0.05 s) for 600 s.
 fn delta_x(w: &WalkerTransient) -> Vec<f64> {
-    let pd = mit_level_vial(&MitLevelVialParams::default(), GroundEntry::Stream)
+    let pd = Design::MitLevelVial(MitLevelVialParams::default().clone())
+        .build(GroundEntry::Stream)
         .unwrap()
         .build()
         .unwrap();

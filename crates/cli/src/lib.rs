@@ -17,6 +17,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 pub mod csv;
+pub mod output;
 pub mod psd;
 pub mod run;
 pub mod synth;

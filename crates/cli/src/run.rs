@@ -1,141 +1,128 @@
-//! `padsim run`: the main job — platform designs on a site with a gyro under a drift test.
+//! `padsim run [FILE] [-o DIR]`: the main job — a scenario's platform designs on its site with
+//! its instrument under its procedures, each metric beside its frequency-domain prediction.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::Args;
-use padsim_platforms::Design;
-use padsim_spectra::reference::TableIColumn;
-use padsim_testbench::{DriftFilterParams, Procedure, RunReport, RunSettings, RunSpec, SiteSpec};
+use padsim_testbench::{RunReport, RunSpec};
 use rayon::prelude::*;
+use serde::Serialize;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-/// Arguments of `padsim run`. Every default is the testbench's `RunSpec::default()` (the note's
-/// reference station, gyro and 10-s filter; see `padsim run --help`).
+/// Arguments of `padsim run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Platform designs to run, each against the same ground realisation (kebab-case names:
-    /// mit-level-vial, bare-floor).
-    #[arg(long = "design", default_values_t = ["mit-level-vial".to_string(), "bare-floor".to_string()])]
-    pub designs: Vec<String>,
-    /// Built-in site.
-    #[arg(long, default_value_t = SiteSpec::default().name)]
-    pub site: String,
-    /// Site latitude (deg north).
-    #[arg(long, default_value_t = SiteSpec::default().latitude_deg, allow_negative_numbers = true)]
-    pub latitude_deg: f64,
-    /// Drift-test filter time constant (s).
-    #[arg(long, default_value_t = DriftFilterParams::default().filter_time_constant_s)]
-    pub filter_tau_s: f64,
-    /// Simulated time, warm-up included (s).
-    #[arg(long, default_value_t = RunSettings::default().duration_s)]
-    pub duration_s: f64,
-    /// Warm-up discarded before the statistics (s).
-    #[arg(long, default_value_t = RunSettings::default().warmup_s)]
-    pub warmup_s: f64,
-    /// Integrator step (s).
-    #[arg(long, default_value_t = RunSettings::default().step_s)]
-    pub step_s: f64,
-    /// Ground stream sample rate (Hz).
-    #[arg(long, default_value_t = RunSettings::default().ground_rate_hz)]
-    pub ground_rate_hz: f64,
-    /// Run seed.
-    #[arg(long, default_value_t = RunSettings::default().seed)]
-    pub seed: u64,
-    /// Also write the run reports (JSON array, one per design) to this file.
-    #[arg(long)]
-    pub json: Option<PathBuf>,
+    /// The scenario file (TOML, see docs/scenarios.md). Without it, the default scenario built
+    /// into padsim (identical to scenarios/default.toml): one day of the MIT level-vial platform
+    /// and of the bare floor on the note's reference site, with a gyro under a 10-s drift test.
+    pub file: Option<PathBuf>,
+    /// Write DIR/report.json (the full report: every metric with its standard error and
+    /// prediction, band tables, the resolved scenario). The folder is created if needed.
+    #[arg(short = 'o', long = "output", value_name = "DIR")]
+    pub output: Option<PathBuf>,
+    /// Override run.duration_s (s), e.g. for a shortened run of a shipped scenario.
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub duration_s: Option<f64>,
 }
 
-impl RunArgs {
-    /// The validated run specification of each requested design.
-    pub fn specs(&self) -> Result<Vec<RunSpec>> {
-        self.designs
-            .iter()
-            .map(|name| {
-                let design = Design::by_name(name).context("--design")?;
-                let spec = RunSpec {
-                    design,
-                    site: SiteSpec {
-                        name: self.site.clone(),
-                        latitude_deg: self.latitude_deg,
-                    },
-                    procedure: Procedure::GyroDriftFilter(DriftFilterParams {
-                        filter_time_constant_s: self.filter_tau_s,
-                    }),
-                    settings: RunSettings {
-                        duration_s: self.duration_s,
-                        warmup_s: self.warmup_s,
-                        step_s: self.step_s,
-                        ground_rate_hz: self.ground_rate_hz,
-                        seed: self.seed,
-                    },
-                    ..RunSpec::default()
-                };
-                spec.validate()
-                    .with_context(|| format!("design `{name}`"))?;
-                Ok(spec)
-            })
-            .collect()
-    }
+/// What `report.json` holds: the resolved scenario and one report per run (the platform, then
+/// each `[[compare]]` design).
+#[derive(Debug, Serialize)]
+pub struct ScenarioReport {
+    /// padsim's version.
+    pub padsim_version: String,
+    /// The scenario file, if any.
+    pub scenario_file: Option<String>,
+    /// The resolved scenario, every default written out.
+    pub scenario: RunSpec,
+    /// One report per run.
+    pub runs: Vec<RunReport>,
 }
 
-/// Run `padsim run`: every design in parallel (rayon across runs), then the summary tables.
+/// Load the scenario: `file`, or the built-in default.
+pub fn load(file: Option<&Path>) -> Result<RunSpec> {
+    let text = match file {
+        Some(p) => std::fs::read_to_string(p).with_context(|| format!("{}", p.display()))?,
+        None => include_str!("../../../scenarios/default.toml").to_string(),
+    };
+    toml::from_str(&text).map_err(|e| anyhow::anyhow!("{e}"))
+}
+
+/// Run `padsim run`: every run of the scenario in parallel (rayon across runs), then the
+/// summary tables; the report written atomically.
 pub fn run(a: RunArgs) -> Result<()> {
-    let specs = a.specs()?;
+    let mut spec = load(a.file.as_deref())?;
+    if let Some(d) = a.duration_s {
+        spec.run.duration_s = d;
+    }
+    padsim_testbench::check_before_run(&spec).context(match &a.file {
+        Some(f) => format!("{}", f.display()),
+        None => "the default scenario".to_string(),
+    })?;
+    let out = match &a.output {
+        Some(dir) => Some(crate::output::prepare_dir(dir)?),
+        None => None,
+    };
+    let runs = spec.runs();
+    let names: Vec<&str> = runs.iter().map(|r| r.platform.name()).collect();
+    let s = &spec.run;
     eprintln!(
         "running {} on site `{}` ({} s simulated at step {} s, ground at {} Hz, seed {})...",
-        a.designs.join(", "),
-        a.site,
-        a.duration_s,
-        a.step_s,
-        a.ground_rate_hz,
-        a.seed
+        names.join(", "),
+        spec.site.name,
+        s.duration_s,
+        s.step_s,
+        s.ground_rate_hz,
+        s.seed
     );
     let started = std::time::Instant::now();
-    let total_steps: u64 = specs
+    let total_steps: u64 = runs
         .iter()
-        .map(|s| (s.settings.duration_s / s.settings.step_s).round() as u64)
+        .map(|r| (r.run.duration_s / r.run.step_s).round() as u64)
         .sum();
     let bar = crate::progress_bar(total_steps, "simulating");
-    let reports: Vec<RunReport> = specs
+    let reports: Vec<RunReport> = runs
         .par_iter()
-        .map(|s| {
+        .map(|r| {
             let reported = AtomicU64::new(0);
             let progress = |done: u64, _total: u64| {
                 bar.inc(done - reported.swap(done, Ordering::Relaxed));
             };
-            padsim_testbench::run_with_progress(s, &progress)
-                .with_context(|| format!("design `{}`", s.design.name()))
+            padsim_testbench::run_with_progress(r, &progress)
+                .with_context(|| format!("design `{}`", r.platform.name()))
         })
         .collect::<Result<_>>()?;
     bar.finish_and_clear();
     let wall_s = started.elapsed().as_secs_f64();
-    print_reports(
-        &reports,
-        padsim_spectra::reference::table_i_column(a.filter_tau_s),
-    );
+    print_reports(&reports);
     eprintln!(
         "{} run(s) of {} s simulated in {wall_s:.2} s wall ({:.0} simulated s per wall s, all runs together)",
         reports.len(),
-        a.duration_s,
-        a.duration_s * reports.len() as f64 / wall_s
+        s.duration_s,
+        s.duration_s * reports.len() as f64 / wall_s
     );
-    if let Some(path) = &a.json {
-        let text =
-            serde_json::to_string_pretty(&reports).context("cannot serialise the reports")?;
-        std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))?;
-        eprintln!("reports written to {}", path.display());
+    if let Some(dir) = out {
+        let report = ScenarioReport {
+            padsim_version: env!("CARGO_PKG_VERSION").to_string(),
+            scenario_file: a.file.as_ref().map(|f| f.display().to_string()),
+            scenario: spec.clone(),
+            runs: reports,
+        };
+        let text = serde_json::to_string_pretty(&report).context("cannot serialise the report")?;
+        let path = dir.join("report.json");
+        crate::output::write_atomic(&path, text.as_bytes())?;
+        eprintln!("report written to {}", path.display());
     }
     Ok(())
 }
 
-/// Print the metric table (simulated ± standard error beside the prediction) and the per-band
-/// tables of every report side by side, with the note's Table I column beside the indicated
-/// error where the note printed one for the filter used.
-pub fn print_reports(reports: &[RunReport], table_i: Option<&TableIColumn>) {
+/// Print the metric table (simulated ± standard error beside the prediction, and z) and the
+/// Table I band tables of the drift-filter metrics side by side, with the note's Table I column
+/// where the note printed one for the filter used.
+pub fn print_reports(reports: &[RunReport]) {
     println!(
-        "\n{:<16} {:<24} {:>14} {:>12} {:>14} {:>8}",
+        "\n{:<16} {:<36} {:>14} {:>12} {:>14} {:>8}",
         "design", "metric", "simulated", "std_error", "predicted", "z"
     );
     for r in reports {
@@ -146,27 +133,25 @@ pub fn print_reports(reports: &[RunReport], table_i: Option<&TableIColumn>) {
                 _ => ("-".to_string(), String::new()),
             };
             println!(
-                "{:<16} {:<24} {:>14.4} {:>12.4} {:>14} {:>8}  {}",
+                "{:<16} {:<36} {:>14.4} {:>12.4} {:>14} {:>8}  {}",
                 r.metadata.design, m.name, m.simulated, m.std_error, pred, z, m.unit
             );
         }
     }
-    println!(
-        "\nfull-spectrum predictions (what the site's whole spectrum gives, beyond what a run can show):"
-    );
-    for r in reports {
-        for p in &r.predictions {
-            println!(
-                "{:<16} {:<44} {:>12.4} {:<12} {}",
-                r.metadata.design, p.name, p.value, p.unit, p.description
-            );
-        }
-    }
     let Some(first) = reports.first() else { return };
-    for table in &first.bands {
-        let note = table_i.filter(|_| table.signal == "indicated_error");
+    for table in first
+        .bands
+        .iter()
+        .filter(|t| t.signal.starts_with("gyro-drift-filter/"))
+    {
+        let note = table
+            .signal
+            .strip_prefix("gyro-drift-filter/tau_")
+            .and_then(|t| t.strip_suffix('s'))
+            .and_then(|t| t.parse::<f64>().ok())
+            .and_then(padsim_spectra::reference::table_i_column);
         println!(
-            "\npredicted rms of {} per band ({}), Table I bands:",
+            "\npredicted rms of {} per band ({}, the ground's share over its whole spectrum), Table I bands:",
             table.signal, table.unit
         );
         print!("{:>10} {:>10}", "f_lo_hz", "f_hi_hz");

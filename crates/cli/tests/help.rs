@@ -16,20 +16,13 @@ fn top_level_help_names_the_simulator() {
 }
 
 #[test]
-fn run_defaults_are_the_testbench_defaults() {
-    use clap::Parser;
-    let cli = Cli::try_parse_from(["padsim", "run"]).unwrap();
-    let padsim_cli::Command::Run(args) = cli.command else {
-        panic!("`padsim run` parsed as another command")
+fn default_scenario_is_the_testbench_default_with_the_bare_floor_beside() {
+    let spec = padsim_cli::run::load(None).unwrap();
+    let want = padsim_testbench::RunSpec {
+        compare: vec![padsim_platforms::Design::named("bare-floor").unwrap()],
+        ..Default::default()
     };
-    let specs = args.specs().unwrap();
-    let names: Vec<&str> = specs.iter().map(|s| s.design.name()).collect();
+    assert_eq!(spec, want);
+    let names: Vec<&str> = spec.runs().iter().map(|s| s.platform.name()).collect();
     assert_eq!(names, ["mit-level-vial", "bare-floor"]);
-    for s in &specs {
-        let want = padsim_testbench::RunSpec {
-            design: s.design.clone(),
-            ..Default::default()
-        };
-        assert_eq!(*s, want);
-    }
 }

@@ -1,6 +1,6 @@
 //! The blocks the designs are assembled from, besides `dynamics` and `sensors` blocks: the
-//! ground's entry into a diagram, the platform's kinematics, and the leveling servo's network
-//! and drive.
+//! ground's entry into a diagram, the specific force on a body, a leveling drive's kinematics,
+//! and the leveling servo's network and drive.
 
 use nalgebra::DMatrix;
 use padsim_dynamics::{Block, Ctx, LinearModel, Outputs, PortSpec};
@@ -185,30 +185,97 @@ impl Block for GroundInputs {
     }
 }
 
-/// Port names of [`PlatformKinematics`].
-pub mod kinematics_ports {
-    /// Input: ground acceleration (3, m/s²).
-    pub const GROUND_ACCEL: &str = "ground_accel";
-    /// Input: ground attitude (3, rad).
-    pub const GROUND_ATTITUDE: &str = "ground_attitude";
-    /// Input: ground angular rate (3, rad/s).
-    pub const GROUND_RATE: &str = "ground_rate";
-    /// Input: gravity (1, m/s²), the magnitude `g` (a constant source, or an exported input).
-    pub const GRAVITY: &str = "gravity";
-    /// Input (leveled platforms): drive angle φ about north (1, rad).
-    pub const DRIVE_ANGLE_X: &str = "drive_angle_x";
-    /// Input (leveled platforms): drive angle φ about east (1, rad).
-    pub const DRIVE_ANGLE_Y: &str = "drive_angle_y";
-    /// Input (leveled platforms): drive rate φ̇ about north (1, rad/s).
-    pub const DRIVE_RATE_X: &str = "drive_rate_x";
-    /// Input (leveled platforms): drive rate φ̇ about east (1, rad/s).
-    pub const DRIVE_RATE_Y: &str = "drive_rate_y";
-    /// Output: platform attitude relative to the true vertical and azimuth (3, rad).
+/// Port names of [`SpecificForce`].
+pub mod specific_force_ports {
+    /// Input: the body's attitude (3, rad).
     pub const ATTITUDE: &str = "attitude";
-    /// Output: platform angular rate relative to the local frame (3, rad/s).
+    /// Input: the body's acceleration, local frame (3, m/s²).
+    pub const ACCEL: &str = "accel";
+    /// Input: gravity (1, m/s²), the magnitude `g` (an exported constant).
+    pub const GRAVITY: &str = "gravity";
+    /// Output: the specific force in the body's frame (3, m/s²).
+    pub const FORCE: &str = "force";
+}
+
+/// The specific force a sensor on a body feels, in the body's frame (see [`crate::frame`]).
+///
+/// - Inputs: `attitude` (3, rad), `accel` (3, m/s², local frame), `gravity` (1, m/s²).
+/// - Output: `force` (3, m/s²) `f = (a_x + g₀θy, a_y − g₀θx, a_z − g)`: first order in the
+///   small angles; `g₀` (standard gravity, a parameter, so the block stays linear in its
+///   inputs) multiplies the tilts, the input `g` enters `f_z` (an accelerometer along z at rest
+///   reads `−g`).
+/// - State: none. Linear model: exact.
+#[derive(Clone, Debug, Default)]
+pub struct SpecificForce;
+
+impl SpecificForce {
+    /// Rows `force(3)`; columns `attitude(3)`, `accel(3)`, `gravity`.
+    fn matrix() -> DMatrix<f64> {
+        let g = STANDARD_GRAVITY_M_S2;
+        let mut d = DMatrix::zeros(3, 7);
+        d[(0, 3)] = 1.0;
+        d[(0, 1)] = g;
+        d[(1, 4)] = 1.0;
+        d[(1, 0)] = -g;
+        d[(2, 5)] = 1.0;
+        d[(2, 6)] = -1.0;
+        d
+    }
+}
+
+impl Block for SpecificForce {
+    fn input_ports(&self) -> Vec<PortSpec> {
+        use specific_force_ports::*;
+        vec![
+            PortSpec::new(ATTITUDE, 3, "rad"),
+            PortSpec::new(ACCEL, 3, "m/s^2"),
+            PortSpec::scalar(GRAVITY, "m/s^2"),
+        ]
+    }
+    fn output_ports(&self) -> Vec<PortSpec> {
+        vec![PortSpec::new(specific_force_ports::FORCE, 3, "m/s^2")]
+    }
+    fn outputs(&self, cx: &Ctx, y: &mut Outputs) {
+        let g = STANDARD_GRAVITY_M_S2;
+        let th = cx.input(0);
+        let a = cx.input(1);
+        let d = &mut *y.data;
+        d[0] = a[0] + g * th[1];
+        d[1] = a[1] - g * th[0];
+        d[2] = a[2] - cx.u(2);
+    }
+    fn linear_model(&self) -> Option<LinearModel> {
+        Some(LinearModel {
+            a: DMatrix::zeros(0, 0),
+            b: DMatrix::zeros(0, 7),
+            c: DMatrix::zeros(3, 0),
+            d: Self::matrix(),
+        })
+    }
+}
+
+/// Port names of [`LevelingDrive`].
+pub mod drive_ports {
+    /// Input: the base's attitude (3, rad).
+    pub const BASE_ATTITUDE: &str = "base_attitude";
+    /// Input: the base's angular rate (3, rad/s).
+    pub const BASE_RATE: &str = "base_rate";
+    /// Input: the base's acceleration (3, m/s², local frame).
+    pub const BASE_ACCEL: &str = "base_accel";
+    /// Input: drive angle φ about north (1, rad).
+    pub const DRIVE_ANGLE_X: &str = "drive_angle_x";
+    /// Input: drive angle φ about east (1, rad).
+    pub const DRIVE_ANGLE_Y: &str = "drive_angle_y";
+    /// Input: drive rate φ̇ about north (1, rad/s).
+    pub const DRIVE_RATE_X: &str = "drive_rate_x";
+    /// Input: drive rate φ̇ about east (1, rad/s).
+    pub const DRIVE_RATE_Y: &str = "drive_rate_y";
+    /// Output: the platform's attitude relative to the true vertical and azimuth (3, rad).
+    pub const ATTITUDE: &str = "attitude";
+    /// Output: the platform's angular rate (3, rad/s).
     pub const RATE: &str = "rate";
-    /// Output: specific force in the platform frame (3, m/s²).
-    pub const SPECIFIC_FORCE: &str = "specific_force";
+    /// Output: the platform's acceleration (3, m/s², local frame): the base's.
+    pub const ACCEL: &str = "accel";
     /// Output: tilt about north (1, rad), the first attitude component (for a level vial).
     pub const TILT_X: &str = "tilt_x";
     /// Output: tilt about east (1, rad).
@@ -220,102 +287,65 @@ pub mod kinematics_ports {
     pub const VIAL_ACCEL_Y: &str = "vial_accel_y";
 }
 
-/// The small-angle kinematics of a platform on the ground (see [`crate::frame`]).
+/// A platform on a two-axis leveling drive over a base (Figure 4's gimbal): the carried motion.
 ///
-/// - Inputs: `ground_accel` (3, m/s²), `ground_attitude` (3, rad), `ground_rate` (3, rad/s),
-///   `gravity` (1, m/s²); for a leveled platform also `drive_angle_x`, `drive_angle_y` (rad) and
-///   `drive_rate_x`, `drive_rate_y` (rad/s): the drive's angle φ of the platform relative to the
-///   ground about north and east (the note's φ, Figure 4), and their rates.
-/// - Outputs: `attitude` (3, rad) `δ = (θ₀x − φx, θ₀y − φy, ψ₀)` — the platform relative to the
-///   true vertical (the note's δ = θ₀ − φ); azimuth follows the ground; `rate` (3, rad/s), its
-///   derivative; `specific_force` (3, m/s²) `(a_x + g₀δy, a_y − g₀δx, a_z − g)`; `tilt_x`,
-///   `tilt_y` (rad) = δx, δy; `vial_accel_x` = `−a_y`, `vial_accel_y` = `+a_x` (m/s²), the
-///   accelerations signed so that a level vial reading `tilt + accel/g` measures the tilt from
-///   the *apparent* vertical.
-/// - State: none. Parameter: `leveled`; the `g₀` multiplying the tilts is standard gravity
-///   (a parameter, so the block stays linear in its inputs).
-/// - Linear model: exact (every output is a linear combination of the inputs; gravity enters
-///   only `specific_force.z`, linearly).
+/// - Inputs: `base_attitude` (3, rad), `base_rate` (3, rad/s), `base_accel` (3, m/s²);
+///   `drive_angle_x`, `drive_angle_y` (rad) and `drive_rate_x`, `drive_rate_y` (rad/s): the
+///   drive's angle φ of the platform relative to its base about north and east (the note's φ,
+///   Figure 4), and their rates.
+/// - Outputs: `attitude` (3, rad) `δ = (θx − φx, θy − φy, ψ)` — the platform relative to the
+///   true vertical (the note's δ = θ₀ − φ); azimuth follows the base; `rate` (3, rad/s), its
+///   derivative; `accel` (3, m/s²), the base's; `tilt_x`, `tilt_y` (rad) = δx, δy;
+///   `vial_accel_x` = `−a_y`, `vial_accel_y` = `+a_x` (m/s²), the accelerations signed so that
+///   a level vial reading `tilt + accel/g` measures the tilt from the *apparent* vertical.
+/// - State: none. Linear model: exact.
 ///
-/// Translation of the instrument relative to the ground (lever arms about the drive's pivot)
-/// is neglected: the platform's acceleration is the ground's.
-#[derive(Clone, Debug)]
-pub struct PlatformKinematics {
-    leveled: bool,
-}
+/// Translation of the platform relative to its base (lever arms about the drive's pivot) is
+/// neglected: the platform's acceleration is the base's.
+#[derive(Clone, Debug, Default)]
+pub struct LevelingDrive;
 
-impl PlatformKinematics {
-    /// Kinematics of a platform on a two-axis leveling drive (`leveled = true`) or bolted to the
-    /// ground (`false`).
-    pub fn new(leveled: bool) -> Self {
-        PlatformKinematics { leveled }
-    }
-
-    fn n_inputs(&self) -> usize {
-        if self.leveled { 14 } else { 10 }
-    }
-
-    /// The (outputs × inputs) matrix: outputs stacked attitude(3), rate(3), specific_force(3),
-    /// tilt_x, tilt_y, vial_accel_x, vial_accel_y; inputs accel(3), attitude(3), rate(3),
-    /// gravity, [φx, φy, φ̇x, φ̇y].
-    fn matrix(&self) -> DMatrix<f64> {
-        let g = STANDARD_GRAVITY_M_S2;
-        let mut d = DMatrix::zeros(13, self.n_inputs());
-        // attitude = ground attitude − φ
-        for k in 0..3 {
-            d[(k, 3 + k)] = 1.0;
-            d[(3 + k, 6 + k)] = 1.0;
+impl LevelingDrive {
+    /// Rows attitude(3), rate(3), accel(3), tilt_x, tilt_y, vial_accel_x, vial_accel_y;
+    /// columns base attitude(3), rate(3), accel(3), φx, φy, φ̇x, φ̇y.
+    fn matrix() -> DMatrix<f64> {
+        let mut d = DMatrix::zeros(13, 13);
+        for k in 0..9 {
+            d[(k, k)] = 1.0;
         }
-        // specific force
-        d[(6, 0)] = 1.0;
-        d[(6, 4)] = g;
-        d[(7, 1)] = 1.0;
-        d[(7, 3)] = -g;
-        d[(8, 2)] = 1.0;
-        d[(8, 9)] = -1.0;
-        // tilts and vial accelerations
-        d[(9, 3)] = 1.0;
-        d[(10, 4)] = 1.0;
-        d[(11, 1)] = -1.0;
-        d[(12, 0)] = 1.0;
-        if self.leveled {
-            // φx: inputs 10, φy: 11, φ̇x: 12, φ̇y: 13
-            d[(0, 10)] = -1.0;
-            d[(1, 11)] = -1.0;
-            d[(3, 12)] = -1.0;
-            d[(4, 13)] = -1.0;
-            d[(6, 11)] = -g; // a_x + g δy, δy = θy − φy
-            d[(7, 10)] = g; // a_y − g δx
-            d[(9, 10)] = -1.0;
-            d[(10, 11)] = -1.0;
-        }
+        d[(0, 9)] = -1.0;
+        d[(1, 10)] = -1.0;
+        d[(3, 11)] = -1.0;
+        d[(4, 12)] = -1.0;
+        d[(9, 0)] = 1.0;
+        d[(9, 9)] = -1.0;
+        d[(10, 1)] = 1.0;
+        d[(10, 10)] = -1.0;
+        d[(11, 7)] = -1.0;
+        d[(12, 6)] = 1.0;
         d
     }
 }
 
-impl Block for PlatformKinematics {
+impl Block for LevelingDrive {
     fn input_ports(&self) -> Vec<PortSpec> {
-        use kinematics_ports::*;
-        let mut p = vec![
-            PortSpec::new(GROUND_ACCEL, 3, "m/s^2"),
-            PortSpec::new(GROUND_ATTITUDE, 3, "rad"),
-            PortSpec::new(GROUND_RATE, 3, "rad/s"),
-            PortSpec::scalar(GRAVITY, "m/s^2"),
-        ];
-        if self.leveled {
-            p.push(PortSpec::scalar(DRIVE_ANGLE_X, "rad"));
-            p.push(PortSpec::scalar(DRIVE_ANGLE_Y, "rad"));
-            p.push(PortSpec::scalar(DRIVE_RATE_X, "rad/s"));
-            p.push(PortSpec::scalar(DRIVE_RATE_Y, "rad/s"));
-        }
-        p
+        use drive_ports::*;
+        vec![
+            PortSpec::new(BASE_ATTITUDE, 3, "rad"),
+            PortSpec::new(BASE_RATE, 3, "rad/s"),
+            PortSpec::new(BASE_ACCEL, 3, "m/s^2"),
+            PortSpec::scalar(DRIVE_ANGLE_X, "rad"),
+            PortSpec::scalar(DRIVE_ANGLE_Y, "rad"),
+            PortSpec::scalar(DRIVE_RATE_X, "rad/s"),
+            PortSpec::scalar(DRIVE_RATE_Y, "rad/s"),
+        ]
     }
     fn output_ports(&self) -> Vec<PortSpec> {
-        use kinematics_ports::*;
+        use drive_ports::*;
         vec![
             PortSpec::new(ATTITUDE, 3, "rad"),
             PortSpec::new(RATE, 3, "rad/s"),
-            PortSpec::new(SPECIFIC_FORCE, 3, "m/s^2"),
+            PortSpec::new(ACCEL, 3, "m/s^2"),
             PortSpec::scalar(TILT_X, "rad"),
             PortSpec::scalar(TILT_Y, "rad"),
             PortSpec::scalar(VIAL_ACCEL_X, "m/s^2"),
@@ -323,11 +353,9 @@ impl Block for PlatformKinematics {
         ]
     }
     fn direct_feedthrough(&self, input: usize, output: usize) -> bool {
-        // Output port → rows; input port → columns; feedthrough iff the block has a non-zero
-        // entry between them. The ports' spans in the stacked vectors: outputs attitude(3),
-        // rate(3), specific_force(3), then four scalars; inputs accel(3), attitude(3), rate(3),
-        // then gravity and the four drive scalars — the same spans, inputs one longer.
-        const SPANS: [(usize, usize); 8] = [
+        // Port spans in the stacked vectors: inputs 3, 3, 3, 1, 1, 1, 1; outputs 3, 3, 3, 1, 1,
+        // 1, 1 — the same spans.
+        const SPANS: [(usize, usize); 7] = [
             (0, 3),
             (3, 6),
             (6, 9),
@@ -335,24 +363,17 @@ impl Block for PlatformKinematics {
             (10, 11),
             (11, 12),
             (12, 13),
-            (13, 14),
         ];
-        let d = self.matrix();
+        let d = Self::matrix();
         let (r0, r1) = SPANS[output];
         let (c0, c1) = SPANS[input];
         (r0..r1).any(|r| (c0..c1).any(|c| d[(r, c)] != 0.0))
     }
     fn outputs(&self, cx: &Ctx, y: &mut Outputs) {
-        let g = STANDARD_GRAVITY_M_S2;
-        let a = cx.input(0);
-        let th = cx.input(1);
-        let w = cx.input(2);
-        let g_in = cx.u(3);
-        let (px, py, wx, wy) = if self.leveled {
-            (cx.u(4), cx.u(5), cx.u(6), cx.u(7))
-        } else {
-            (0.0, 0.0, 0.0, 0.0)
-        };
+        let th = cx.input(0);
+        let w = cx.input(1);
+        let a = cx.input(2);
+        let (px, py, wx, wy) = (cx.u(3), cx.u(4), cx.u(5), cx.u(6));
         let dx = th[0] - px;
         let dy = th[1] - py;
         let d = &mut *y.data;
@@ -362,21 +383,20 @@ impl Block for PlatformKinematics {
         d[3] = w[0] - wx;
         d[4] = w[1] - wy;
         d[5] = w[2];
-        d[6] = a[0] + g * dy;
-        d[7] = a[1] - g * dx;
-        d[8] = a[2] - g_in;
+        d[6] = a[0];
+        d[7] = a[1];
+        d[8] = a[2];
         d[9] = dx;
         d[10] = dy;
         d[11] = -a[1];
         d[12] = a[0];
     }
     fn linear_model(&self) -> Option<LinearModel> {
-        let m = self.n_inputs();
         Some(LinearModel {
             a: DMatrix::zeros(0, 0),
-            b: DMatrix::zeros(0, m),
+            b: DMatrix::zeros(0, 13),
             c: DMatrix::zeros(13, 0),
-            d: self.matrix(),
+            d: Self::matrix(),
         })
     }
 }

@@ -2,20 +2,23 @@
 //! and the wiring of ground streams into them.
 //!
 //! Main types:
-//! - [`Design`]: a design by name (kebab-case) with its validated, serde parameter struct —
-//!   [`MitLevelVialParams`] (`mit-level-vial`, the note's Figures 4–6 and eqs. 1–3) and
-//!   [`BareFloorParams`] (`bare-floor`). [`Design::build`] returns a [`PlatformBuild`]: the
-//!   diagram builder plus handles ([`PortRef`]) to the platform's attitude, angular rate and
-//!   specific force at the instrument, so a testbench adds its instrument to the same diagram;
-//!   [`PlatformBuild::build`] gives a [`PlatformDiagram`] (the diagram and its constant inputs,
-//!   with `simulator()` and `operating_point()`).
+//! - [`Design`] ([`designs`]): the one registry of designs — each a kebab-case name, a strict
+//!   serde parameter struct implementing [`DesignDef`] (validation, stages, linearity) in its
+//!   own file, and a one-line description; `mit-level-vial` ([`MitLevelVialParams`], the note's
+//!   Figures 4–6 and eqs. 1–3) and `bare-floor` ([`BareFloorParams`]). The [`registry!`] macro
+//!   makes such a registry from a list of rows (testbench uses it for instruments and
+//!   procedures).
+//! - [`stage`]: the assembly contract. A design is a stack of stages on the ground; each stage
+//!   takes its base's [`Motion`] (attitude, rate, acceleration ports) and returns the motion of
+//!   what it carries. [`PlatformBuild`] holds the diagram builder, the top stage's motion, the
+//!   run's constants and its disturbances (named noise sources: a seeded block in time-domain
+//!   diagrams, an exported input in linear-analysis ones — [`GroundEntry`]);
+//!   [`PlatformBuild::build`] gives a [`PlatformDiagram`] (with `simulator()` and
+//!   `operating_point()`).
 //! - Blocks ([`blocks`]): [`GroundSource`] / [`GroundInputs`] (the ground, with its angular
-//!   rate), [`PlatformKinematics`] (attitude, rate and specific force at the instrument),
-//!   [`LevelingServo`] (torque motor, network G(s) and drive of one leveling axis); the level
-//!   vial is `padsim_sensors::LevelVial`.
-//! - [`GroundEntry`]: the ground enters through a stream-source block (time-domain runs,
-//!   [`GroundSource`]) or as exported inputs (linear analysis, [`GroundInputs`]) — the same
-//!   design function either way.
+//!   rate), [`SpecificForce`] (what a sensor on a body feels), [`LevelingDrive`] (a platform on
+//!   a two-axis drive over its base), [`LevelingServo`] (torque motor, network G(s) and drive of
+//!   one leveling axis); the level vial is `padsim_sensors::LevelVial`.
 //! - [`GroundStream`] (over `padsim_ground::GroundSynth`) and [`SignalStream`] (deterministic
 //!   test signals, [`WalkerTransient`]) are the `SampleStream`s attached to the ground block.
 //! - [`frame`]: the axis, sign and unit conventions (x north, y east, z down) and the
@@ -26,7 +29,7 @@
 //! use padsim_dynamics::{SimOptions, NoObserver};
 //!
 //! // The MIT platform, its ground tilted by a 1-arcsec sine about north at 1 cycle/min.
-//! let pb = Design::by_name("mit-level-vial")?.build(GroundEntry::Stream)?;
+//! let pb = Design::named("mit-level-vial")?.build(GroundEntry::Stream)?;
 //! let platform = pb.build()?;
 //! let mut sim = platform.simulator(SimOptions { step_s: 0.1, ..Default::default() })?;
 //! let stream = SignalStream::sine(10.0, frame::TILT_X, frame::ARCSEC_RAD, 1.0 / 60.0)?;
@@ -38,20 +41,22 @@
 //! ```
 
 pub mod blocks;
-pub mod design;
+pub mod designs;
 pub mod frame;
 mod ground;
+pub mod registry;
+pub mod stage;
 mod stream;
 pub mod transient;
 
-pub use blocks::{GroundInputs, GroundSource, LevelingServo, PlatformKinematics};
-pub use design::{
-    ATTITUDE_OUTPUT, BareFloorParams, DESIGN_NAMES, Design, GRAVITY_INPUT, GROUND_ACCEL_INPUT,
-    GROUND_ATTITUDE_INPUT, GROUND_BLOCK, GROUND_RATE_INPUT, GroundEntry, KINEMATICS_BLOCK,
-    LeadLagParams, MitLevelVialParams, PlatformBuild, PlatformDiagram, PortRef, RATE_OUTPUT,
-    SPECIFIC_FORCE_OUTPUT, bare_floor, mit_level_vial,
-};
+pub use blocks::{GroundInputs, GroundSource, LevelingDrive, LevelingServo, SpecificForce};
+pub use designs::{BareFloorParams, Design, LeadLagParams, MitLevelVialParams};
 pub use ground::GroundStream;
+pub use stage::{
+    ATTITUDE_OUTPUT, DesignDef, GRAVITY_INPUT, GROUND_ACCEL_INPUT, GROUND_ATTITUDE_INPUT,
+    GROUND_BLOCK, GROUND_RATE_INPUT, GroundEntry, Motion, PlatformBuild, PlatformDiagram, PortRef,
+    RATE_OUTPUT, SPECIFIC_FORCE_OUTPUT, ground_stage,
+};
 pub use stream::SignalStream;
 pub use transient::WalkerTransient;
 

@@ -1,17 +1,18 @@
 //! Simulation throughput (steps/s) of a one-sensor diagram under RK4, for each sensor: the cost of
-//! the block's four derivative evaluations, outputs and discrete (noise) update per step, plus
-//! the simulator's overhead.
+//! the block's four derivative evaluations and outputs per step, of its noise sources (one block
+//! per enabled term, added by `add_noisy`), plus the simulator's overhead.
 #![allow(missing_docs)]
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use padsim_dynamics::{Block, DiagramBuilder, Integrator, NoObserver, SimOptions, Simulator};
+use padsim_dynamics::{DiagramBuilder, Integrator, NoObserver, SimOptions, Simulator};
 use padsim_sensors::*;
 
-fn sim_of(block: impl Block + 'static, out: &str, step_s: f64) -> Simulator {
-    let ports = block.input_ports();
+fn sim_of<S: NoisySensor + 'static>(sensor: S, out: &str, step_s: f64) -> Simulator {
+    let terms: Vec<&str> = sensor.noise_terms().iter().map(|t| t.term).collect();
+    let ports = sensor.input_ports();
     let mut b = DiagramBuilder::new();
-    let id = b.add("sensor", block);
-    for p in &ports {
+    let (id, _) = add_noisy(&mut b, "sensor", sensor);
+    for p in ports.iter().filter(|p| !terms.contains(&p.name.as_str())) {
         b.export_input(&p.name, id, &p.name);
     }
     b.export_output("y", id, out);

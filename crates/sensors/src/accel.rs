@@ -1,12 +1,13 @@
 //! The force-rebalance accelerometer with threshold and saturation (Figure 18, eqs. 44–49).
 
 use nalgebra::DMatrix;
+use padsim_dynamics::blocks::HeldWhiteNoise;
 use padsim_dynamics::{Block, Ctx, LinearModel, Outputs, PortSpec};
-use padsim_random::StreamSeed;
 use serde::{Deserialize, Serialize};
 
+use crate::disturbance::{NoisePorts, NoisySensor, SensorNoise, input_column, noise_process};
 use crate::error::{Check, SensorError};
-use crate::noise::{GaussMarkovBank, white_sample};
+use crate::noise::GaussMarkovBank;
 use crate::units::{G_STANDARD_M_PER_S2, MICRO_G_M_PER_S2};
 
 /// Parameters of a [`ForceRebalanceAccel`]. Error terms in µg (1 µg = 9.80665e-6 m/s²).
@@ -124,49 +125,83 @@ pub fn threshold_characteristic(u: f64, a0: f64, full_scale: f64, c1: f64) -> f6
     }
 }
 
-const XD_VRW: usize = 0;
-const XD_BANK: usize = 1;
-
 /// Force-rebalance (pendulous, servoed) accelerometer with threshold and saturation.
 ///
 /// - Inputs: `accel` (1, m/s²) — specific force along the input axis; `angular_accel` (1,
-///   rad/s²) — angular acceleration about the hinge axis.
+///   rad/s²) — angular acceleration about the hinge axis; then one scalar noise port per enabled
+///   (non-zero) noise term, in this order ([`NoisySensor::noise_terms`]; feed them with
+///   [`crate::add_noisy`]): `vrw` (m/s²) — velocity random walk, white,
+///   [`HeldWhiteNoise::from_ieee_coefficient`] of `vrw_ug_per_sqrt_hz`; `bias_instability`
+///   (m/s²) — flicker, the Gauss–Markov bank [`GaussMarkovBank::flicker`] of
+///   `bias_instability_ug` over `[flicker_min_time_s, flicker_max_time_s]`.
 /// - Output: `indicated_accel` (1, m/s²).
-/// - State: continuous `x` (the rebalance loop's output, m/s²); discrete: the held VRW sample and
-///   the bias-instability Gauss–Markov states.
-/// - Equations: `u = a + (I/ml)·α + bias + n_vrw + b_flicker`; `s = F(u)` with `F` the threshold
-///   characteristic of Figure 18 ([`threshold_characteristic`], eqs. 45–49); `τa·ẋ = s − x`;
-///   output `x`. The threshold acts on the mechanical input (friction of the pendulum, as the
-///   note explains), before the loop's lag, so the average output over whole periods of a
-///   periodic input is the average of `F` (eqs. 46–49) for any τa.
-/// - Linear model: `None` (threshold, clipping and held noise); see
+/// - State: continuous `x` (the rebalance loop's output, m/s²); no discrete state.
+/// - Parameters: [`ForceRebalanceAccelParams`].
+/// - Equations: `u = a + (I/ml)·α + bias + vrw + bias_instability`; `s = F(u)` with `F` the
+///   threshold characteristic of Figure 18 ([`threshold_characteristic`], eqs. 45–49);
+///   `τa·ẋ = s − x`; output `x`. The threshold acts on the mechanical input (friction of the
+///   pendulum, as the note explains), before the loop's lag, so the average output over whole
+///   periods of a periodic input is the average of `F` (eqs. 46–49) for any τa.
+/// - Linear model: `None` (threshold and clipping); see
 ///   [`ForceRebalanceAccel::small_signal_linear_model`].
 #[derive(Clone, Debug)]
 pub struct ForceRebalanceAccel {
     params: ForceRebalanceAccelParams,
     c1: f64,
     bias: f64,
-    vrw: f64,
     a0: f64,
     full_scale: f64,
-    flicker: GaussMarkovBank,
+    /// The enabled noise terms; every one adds to the input `u`.
+    noise: NoisePorts,
 }
 
 impl ForceRebalanceAccel {
+    /// Noise term and input port `vrw`: velocity random walk (m/s²).
+    pub const VRW: &'static str = "vrw";
+    /// Noise term and input port `bias_instability`: flicker bias (m/s²).
+    pub const BIAS_INSTABILITY: &'static str = "bias_instability";
+    /// Number of physical input ports (`accel`, `angular_accel`), before the noise ports.
+    const PHYSICAL_INPUTS: usize = 2;
+
     /// The accelerometer from validated parameters.
     pub fn new(params: ForceRebalanceAccelParams) -> Result<Self, SensorError> {
+        const S: &str = "ForceRebalanceAccel";
         params.validate()?;
+        let vrw = params.vrw_ug_per_sqrt_hz * MICRO_G_M_PER_S2;
+        let flicker = GaussMarkovBank::flicker(
+            params.bias_instability_ug * MICRO_G_M_PER_S2,
+            params.flicker_min_time_s,
+            params.flicker_max_time_s,
+        );
+        let noise = NoisePorts::new(
+            Self::PHYSICAL_INPUTS,
+            [
+                SensorNoise {
+                    term: Self::VRW,
+                    process: noise_process(
+                        S,
+                        "vrw_ug_per_sqrt_hz",
+                        params.vrw_ug_per_sqrt_hz,
+                        HeldWhiteNoise::from_ieee_coefficient(vrw, "m/s^2"),
+                    )?,
+                },
+                SensorNoise {
+                    term: Self::BIAS_INSTABILITY,
+                    process: noise_process(
+                        S,
+                        "bias_instability_ug",
+                        params.bias_instability_ug,
+                        flicker.noise("m/s^2"),
+                    )?,
+                },
+            ],
+        );
         Ok(ForceRebalanceAccel {
             c1: 1.0 + params.scale_factor_error_ppm * 1e-6,
             bias: params.bias_ug * MICRO_G_M_PER_S2,
-            vrw: params.vrw_ug_per_sqrt_hz * MICRO_G_M_PER_S2,
             a0: params.threshold_ug * MICRO_G_M_PER_S2,
             full_scale: params.full_scale_g * G_STANDARD_M_PER_S2,
-            flicker: GaussMarkovBank::flicker(
-                params.bias_instability_ug * MICRO_G_M_PER_S2,
-                params.flicker_min_time_s,
-                params.flicker_max_time_s,
-            ),
+            noise,
             params,
         })
     }
@@ -176,27 +211,37 @@ impl ForceRebalanceAccel {
         &self.params
     }
 
-    /// Linear model inside the linear range with zero threshold, bias and noise: state `[x]`,
-    /// inputs `[accel, angular_accel]`, output `[indicated_accel]`:
-    /// `ẋ = (c1·(a + (I/ml)·α) − x)/τa`.
+    /// Linear model inside the linear range with zero threshold and bias: state `[x]`, inputs
+    /// the block's input ports in order — `[accel, angular_accel]` then the enabled noise ports
+    /// (`vrw`, `bias_instability`, each present only when enabled) — output
+    /// `[indicated_accel]`: `ẋ = (c1·(a + (I/ml)·α + vrw + bias_instability) − x)/τa`.
     pub fn small_signal_linear_model(&self) -> LinearModel {
         let t = self.params.time_constant_s;
         let k = self.params.angular_accel_sensitivity_m;
+        let ports = self.input_ports();
+        let mut b = DMatrix::zeros(1, input_column(&ports, ports.len()));
+        b[(0, input_column(&ports, 0))] = self.c1 / t;
+        b[(0, input_column(&ports, 1))] = self.c1 * k / t;
+        for port in self.noise.ports() {
+            b[(0, input_column(&ports, port))] = self.c1 / t;
+        }
         LinearModel {
             a: DMatrix::from_element(1, 1, -1.0 / t),
-            b: DMatrix::from_row_slice(1, 2, &[self.c1 / t, self.c1 * k / t]),
+            d: DMatrix::zeros(1, b.ncols()),
+            b,
             c: DMatrix::from_element(1, 1, 1.0),
-            d: DMatrix::zeros(1, 2),
         }
     }
 }
 
 impl Block for ForceRebalanceAccel {
     fn input_ports(&self) -> Vec<PortSpec> {
-        vec![
+        let mut ports = vec![
             PortSpec::scalar("accel", "m/s^2"),
             PortSpec::scalar("angular_accel", "rad/s^2"),
-        ]
+        ];
+        ports.extend(self.noise.specs());
+        ports
     }
 
     fn output_ports(&self) -> Vec<PortSpec> {
@@ -207,16 +252,8 @@ impl Block for ForceRebalanceAccel {
         1
     }
 
-    fn discrete_states(&self) -> usize {
-        XD_BANK + self.flicker.len()
-    }
-
     fn direct_feedthrough(&self, _input: usize, _output: usize) -> bool {
         false
-    }
-
-    fn initial_state(&self, _xc: &mut [f64], xd: &mut [f64], seed: StreamSeed) {
-        self.flicker.init(&mut xd[XD_BANK..], seed, "flicker");
     }
 
     fn outputs(&self, cx: &Ctx, y: &mut Outputs) {
@@ -224,19 +261,18 @@ impl Block for ForceRebalanceAccel {
     }
 
     fn derivatives(&self, cx: &Ctx, dx: &mut [f64]) {
-        let u = cx.u(0)
-            + self.params.angular_accel_sensitivity_m * cx.u(1)
-            + self.bias
-            + cx.xd[XD_VRW]
-            + GaussMarkovBank::sum(&cx.xd[XD_BANK..]);
+        let mut u = cx.u(0) + self.params.angular_accel_sensitivity_m * cx.u(1) + self.bias;
+        for port in self.noise.ports() {
+            u += cx.u(port);
+        }
         let s = threshold_characteristic(u, self.a0, self.full_scale, self.c1);
         dx[0] = (s - cx.xc[0]) / self.params.time_constant_s;
     }
+}
 
-    fn update_discrete(&self, cx: &Ctx, xd_next: &mut [f64]) {
-        xd_next[XD_VRW] = white_sample(cx.seed, "vrw", self.vrw, cx.step, cx.h_s);
-        self.flicker
-            .update(&mut xd_next[XD_BANK..], cx.seed, "flicker", cx.step, cx.h_s);
+impl NoisySensor for ForceRebalanceAccel {
+    fn noise_terms(&self) -> Vec<SensorNoise> {
+        self.noise.terms()
     }
 }
 
@@ -345,29 +381,74 @@ mod tests {
     }
 
     #[test]
-    fn vrw_sample_has_the_held_variance_and_bias_adds() {
+    fn noise_ports_add_to_the_input_with_their_levels_and_bias_adds() {
         let p = ForceRebalanceAccelParams {
             vrw_ug_per_sqrt_hz: 5.0,
+            bias_instability_ug: 2.0,
             bias_ug: 3.0,
+            scale_factor_error_ppm: 1000.0,
             ..Default::default()
         };
         let acc = ForceRebalanceAccel::new(p).unwrap();
-        let h = 0.01;
-        let hn = Harness::new(&acc, h, 4);
-        let m = 40_000u64;
-        let mut s2 = 0.0;
-        for k in 0..m {
-            let xd = hn.discrete_update(k, &[0.0], &[0.0, 0.0], &[0.0]);
-            s2 += xd[0] * xd[0];
+        let terms = acc.noise_terms();
+        let names: Vec<&str> = terms.iter().map(|t| t.term).collect();
+        assert_eq!(names, ["vrw", "bias_instability"]);
+        let ports = acc.input_ports();
+        for (port, t) in ports[2..].iter().zip(&terms) {
+            assert_eq!(*port, PortSpec::scalar(t.term, "m/s^2"));
+            assert_eq!(t.process.unit(), "m/s^2");
         }
-        let want = (5.0 * MICRO_G_M_PER_S2).powi(2) / h;
-        let var = s2 / m as f64;
-        assert!(
-            (var / want - 1.0).abs() < 4.0 * (2.0 / m as f64).sqrt(),
-            "{var} vs {want}"
+        assert_eq!(acc.discrete_states(), 0);
+        // The held VRW sample has variance N²/h: one-sided level 2N² = 2h·(N²/h).
+        let n = 5.0 * MICRO_G_M_PER_S2;
+        let h = 0.01;
+        assert!((terms[0].process.psd(0.0, h) / (2.0 * n * n) - 1.0).abs() < 1e-15);
+        // The flicker realisation follows B²/(πf) inside its band (to the bank's 2 %).
+        let b = 2.0 * MICRO_G_M_PER_S2;
+        let f = 1e-2;
+        let r = terms[1].process.psd(f, h) / (b * b / (PI * f));
+        assert!((r - 1.0).abs() < 0.02, "{r}");
+        // Each noise port adds to the input like an acceleration, after the bias.
+        let hn = Harness::new(&acc, h, 0);
+        let tau = acc.params().time_constant_s;
+        let c1 = 1.001;
+        let bias = 3.0 * MICRO_G_M_PER_S2;
+        let dx = hn.derivatives_at(0.0, &[0.0], &[], &[0.0, 0.0, 0.0, 0.0]);
+        assert!((dx[0] * tau / (c1 * bias) - 1.0).abs() < 1e-12);
+        for (port, v) in [(2, 7e-5), (3, -4e-5)] {
+            let mut u = [0.0; 4];
+            u[port] = v;
+            let dx = hn.derivatives_at(0.0, &[0.0], &[], &u);
+            assert!(
+                (dx[0] * tau / (c1 * (bias + v)) - 1.0).abs() < 1e-12,
+                "port {port}"
+            );
+        }
+        // The small-signal model has one column per noise port, entering like `accel`.
+        let lm = acc.small_signal_linear_model();
+        assert_eq!(lm.b.ncols(), 4);
+        assert_eq!(lm.b[(0, 2)], lm.b[(0, 0)]);
+        assert_eq!(lm.b[(0, 3)], lm.b[(0, 0)]);
+    }
+
+    #[test]
+    fn a_quiet_accelerometer_has_its_old_ports_and_no_discrete_state() {
+        let acc = ForceRebalanceAccel::new(ForceRebalanceAccelParams {
+            bias_ug: 1.0,
+            threshold_ug: 1.0,
+            ..Default::default()
+        })
+        .unwrap();
+        assert_eq!(
+            acc.input_ports(),
+            vec![
+                PortSpec::scalar("accel", "m/s^2"),
+                PortSpec::scalar("angular_accel", "rad/s^2"),
+            ]
         );
-        let dx = hn.derivatives_at(0.0, &[0.0], &[0.0], &[0.0, 0.0]);
-        assert!((dx[0] * 1e-3 - 3.0 * MICRO_G_M_PER_S2).abs() < 1e-18);
+        assert_eq!(acc.discrete_states(), 0);
+        assert!(acc.noise_terms().is_empty());
+        assert_eq!(acc.small_signal_linear_model().b.ncols(), 2);
     }
 
     #[test]

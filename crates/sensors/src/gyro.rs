@@ -2,12 +2,13 @@
 //! rate seen by an instrument case (eqs. 4–7).
 
 use nalgebra::{DMatrix, Matrix3, Vector3};
+use padsim_dynamics::blocks::{HeldWhiteNoise, RandomWalkNoise};
 use padsim_dynamics::{Block, Ctx, LinearModel, Outputs, PortSpec};
-use padsim_random::StreamSeed;
 use serde::{Deserialize, Serialize};
 
+use crate::disturbance::{NoisePorts, NoisySensor, SensorNoise, input_column, noise_process};
 use crate::error::{Check, SensorError};
-use crate::noise::{GaussMarkovBank, random_walk_step, white_sample};
+use crate::noise::GaussMarkovBank;
 use crate::psdfit::{FitError, fit_bank};
 use crate::units::{
     DEG_PER_HR_PER_SQRT_HR_RAD_PER_S_PER_SQRT_S, DEG_PER_HR_RAD_PER_S,
@@ -216,12 +217,6 @@ impl RateIntegratingGyroParams {
     }
 }
 
-/// Index of the discrete states.
-const XD_ARW: usize = 0;
-const XD_RRW: usize = 1;
-const XD_PICKOFF: usize = 2;
-const XD_BANKS: usize = 3;
-
 /// Single-degree-of-freedom rate-integrating gyroscope (floated, Figure 16).
 ///
 /// **Axes.** Vectors are in case axes, ordered `[IA, OA, SRA]` (input, output, spin reference),
@@ -231,15 +226,30 @@ const XD_BANKS: usize = 3;
 ///
 /// **Ports.** Inputs: `case_rate` (3, rad/s) — the case's inertial angular velocity (Earth rate
 /// resolved in case axes, see [`earth_rate_in_case`], plus the platform's rate); `specific_force`
-/// (3, m/s²); `torque_cmd` (1, rad/s) — rate commanded to the torque generator from outside.
-/// Outputs: `float_angle` (1, rad) — pickoff θ + pickoff noise; `indicated_rate` (1, rad/s) —
+/// (3, m/s²); `torque_cmd` (1, rad/s) — rate commanded to the torque generator from outside;
+/// then one scalar noise port per enabled (non-zero) noise term, in this order
+/// ([`NoisySensor::noise_terms`]; feed them with [`crate::add_noisy`]):
+/// - `arw` (rad/s): angle random walk, white, [`HeldWhiteNoise::from_ieee_coefficient`] of
+///   `arw_deg_per_sqrt_hr`;
+/// - `bias_instability` (rad/s): flicker, the Gauss–Markov bank
+///   [`GaussMarkovBank::flicker`] of `bias_instability_deg_per_hr` over
+///   `[flicker_min_time_s, flicker_max_time_s]` ([`RateIntegratingGyro::flicker_bank`]);
+/// - `rrw` (rad/s): rate random walk, [`RandomWalkNoise`] of `rrw_deg_per_hr_per_sqrt_hr`;
+/// - `drift_psd` (rad/s): the Gauss–Markov bank fitted to the `drift_psd` table
+///   ([`RateIntegratingGyro::drift_table_bank`]);
+/// - `pickoff` (rad): white pickoff noise, [`HeldWhiteNoise::from_ieee_coefficient`] of
+///   `pickoff_noise_rad_per_sqrt_hz`.
+///
+/// Outputs: `float_angle` (1, rad) — pickoff θ + `pickoff`; `indicated_rate` (1, rad/s) —
 /// `(1 + sf)·ω_tg`, the rate equivalent of the torque-generator command (in the rate loop it is
 /// the gyro's rate reading; in open loop it echoes `torque_cmd`); `sensed_rate` (1, rad/s) — the
 /// rate about the float's input axis plus the drift terms (what a perfect loop would read).
 ///
 /// **State.** Continuous: θ = A_(C-F)OA (float angle relative to the case, rad) and
-/// p = Ȧ_(I-F)OA (the float's inertial rate about OA, rad/s). Discrete: held ARW sample, rate
-/// random walk, held pickoff-noise sample, flicker Gauss–Markov states, drift-table states.
+/// p = Ȧ_(I-F)OA (the float's inertial rate about OA, rad/s). No discrete state: the noise
+/// lives in the source blocks feeding the noise ports.
+///
+/// **Parameters.** [`RateIntegratingGyroParams`].
 ///
 /// **Equations.** The performance equation of Figure 16,
 /// `C_d·Ȧ_(C-F)OA + (I_FOA + I_W)·Ä_(I-F)OA = H·(ω_IA,float + drift − ω_tg)`, with
@@ -247,7 +257,7 @@ const XD_BANKS: usize = 3;
 /// ```text
 /// θ̇ = p − ω_OA
 /// ṗ = [h·(ω_IA cos θ + ω_SRA sin θ + d − ω_tg) − θ̇] / τ
-/// d = bias + ARW + flicker(B) + RRW(K) + table drift
+/// d = bias + arw + bias_instability + rrw + drift_psd
 ///     + D_IA·f_IA/g + D_SRA·f_SRA/g + D_IS·f_IA·f_SRA/g²
 /// ```
 /// The coning (kinematic rectification) of eqs. 12–22 is not a formula here: it comes from the
@@ -258,11 +268,12 @@ const XD_BANKS: usize = 3;
 /// **Rate loop.** `ω_tg = K_p·(θ + n_po) + K_d·θ̇ + torque_cmd` with `K_p = τωn²/h` and
 /// `K_d = (2ζωnτ − 1)/h`, so that the captured float obeys `τθ̈ + (1 + hK_d)θ̇ + hK_pθ = …`
 /// with natural frequency ωn and damping ζ; in steady state `indicated_rate = (1+sf)·(ω_IA + d)`.
-/// The derivative term acts on the true θ̇ (ideal lead network), the pickoff noise on the
-/// proportional path only.
+/// The derivative term acts on the true θ̇ (ideal lead network), the pickoff noise `n_po` (the
+/// `pickoff` port) on the proportional path only.
 ///
-/// **Linear model.** [`Block::linear_model`] is `None` (the float kinematics and the held noise
-/// are not linear); [`RateIntegratingGyro::small_angle_linear_model`] gives the first-order model.
+/// **Linear model.** [`Block::linear_model`] is `None` (the float kinematics are not linear);
+/// [`RateIntegratingGyro::small_angle_linear_model`] gives the first-order model, noise ports
+/// included.
 #[derive(Clone, Debug)]
 pub struct RateIntegratingGyro {
     params: RateIntegratingGyroParams,
@@ -270,19 +281,36 @@ pub struct RateIntegratingGyro {
     kd: f64,
     sf: f64,
     bias: f64,
-    arw: f64,
-    rrw: f64,
-    pickoff: f64,
     g_ia: f64,
     g_sra: f64,
     g_is: f64,
     flicker: GaussMarkovBank,
     table: GaussMarkovBank,
+    noise: NoisePorts,
+    /// Input ports of the enabled terms that add to the drift `d`.
+    drift_ports: Vec<usize>,
+    /// Input port of the pickoff noise, if enabled.
+    pickoff_port: Option<usize>,
 }
 
 impl RateIntegratingGyro {
+    /// Noise term and input port `arw`: angle random walk (rad/s).
+    pub const ARW: &'static str = "arw";
+    /// Noise term and input port `bias_instability`: flicker drift (rad/s).
+    pub const BIAS_INSTABILITY: &'static str = "bias_instability";
+    /// Noise term and input port `rrw`: rate random walk (rad/s).
+    pub const RRW: &'static str = "rrw";
+    /// Noise term and input port `drift_psd`: the tabulated drift PSD (rad/s).
+    pub const DRIFT_PSD: &'static str = "drift_psd";
+    /// Noise term and input port `pickoff`: pickoff noise (rad).
+    pub const PICKOFF: &'static str = "pickoff";
+    /// Number of physical input ports (`case_rate`, `specific_force`, `torque_cmd`), before the
+    /// noise ports.
+    const PHYSICAL_INPUTS: usize = 3;
+
     /// A gyro from validated parameters (fits the drift table, if any).
     pub fn new(params: RateIntegratingGyroParams) -> Result<Self, SensorError> {
+        const S: &str = "RateIntegratingGyro";
         let table = params.validate_and_fit()?;
         let (tau, h) = (params.time_constant_s, params.gain);
         let (kp, kd) = match params.loop_mode {
@@ -295,24 +323,84 @@ impl RateIntegratingGyro {
                 )
             }
         };
+        let flicker = GaussMarkovBank::flicker(
+            params.bias_instability_deg_per_hr * DEG_PER_HR_RAD_PER_S,
+            params.flicker_min_time_s,
+            params.flicker_max_time_s,
+        );
+        let arw = params.arw_deg_per_sqrt_hr * DEG_PER_SQRT_HR_RAD_PER_SQRT_S;
+        let rrw = params.rrw_deg_per_hr_per_sqrt_hr * DEG_PER_HR_PER_SQRT_HR_RAD_PER_S_PER_SQRT_S;
+        let pickoff = params.pickoff_noise_rad_per_sqrt_hz;
+        let term = |term, process| SensorNoise { term, process };
+        let noise = NoisePorts::new(
+            Self::PHYSICAL_INPUTS,
+            [
+                term(
+                    Self::ARW,
+                    noise_process(
+                        S,
+                        "arw_deg_per_sqrt_hr",
+                        params.arw_deg_per_sqrt_hr,
+                        HeldWhiteNoise::from_ieee_coefficient(arw, "rad/s"),
+                    )?,
+                ),
+                term(
+                    Self::BIAS_INSTABILITY,
+                    noise_process(
+                        S,
+                        "bias_instability_deg_per_hr",
+                        params.bias_instability_deg_per_hr,
+                        flicker.noise("rad/s"),
+                    )?,
+                ),
+                term(
+                    Self::RRW,
+                    noise_process(
+                        S,
+                        "rrw_deg_per_hr_per_sqrt_hr",
+                        params.rrw_deg_per_hr_per_sqrt_hr,
+                        RandomWalkNoise::new(rrw, "rad/s"),
+                    )?,
+                ),
+                term(
+                    Self::DRIFT_PSD,
+                    noise_process(S, "drift_psd", "the fitted table", table.noise("rad/s"))?,
+                ),
+                term(
+                    Self::PICKOFF,
+                    noise_process(
+                        S,
+                        "pickoff_noise_rad_per_sqrt_hz",
+                        pickoff,
+                        HeldWhiteNoise::from_ieee_coefficient(pickoff, "rad"),
+                    )?,
+                ),
+            ],
+        );
+        let drift_ports = [
+            Self::ARW,
+            Self::BIAS_INSTABILITY,
+            Self::RRW,
+            Self::DRIFT_PSD,
+        ]
+        .into_iter()
+        .filter_map(|t| noise.port(t))
+        .collect();
+        let pickoff_port = noise.port(Self::PICKOFF);
         let g = G_STANDARD_M_PER_S2;
         Ok(RateIntegratingGyro {
             kp,
             kd,
             sf: params.scale_factor_error_ppm * 1e-6,
             bias: params.bias_deg_per_hr * DEG_PER_HR_RAD_PER_S,
-            arw: params.arw_deg_per_sqrt_hr * DEG_PER_SQRT_HR_RAD_PER_SQRT_S,
-            rrw: params.rrw_deg_per_hr_per_sqrt_hr * DEG_PER_HR_PER_SQRT_HR_RAD_PER_S_PER_SQRT_S,
-            pickoff: params.pickoff_noise_rad_per_sqrt_hz,
             g_ia: params.g_sensitivity_ia_deg_per_hr_per_g * DEG_PER_HR_RAD_PER_S / g,
             g_sra: params.g_sensitivity_sra_deg_per_hr_per_g * DEG_PER_HR_RAD_PER_S / g,
             g_is: params.anisoelastic_deg_per_hr_per_g2 * DEG_PER_HR_RAD_PER_S / (g * g),
-            flicker: GaussMarkovBank::flicker(
-                params.bias_instability_deg_per_hr * DEG_PER_HR_RAD_PER_S,
-                params.flicker_min_time_s,
-                params.flicker_max_time_s,
-            ),
+            flicker,
             table,
+            noise,
+            drift_ports,
+            pickoff_port,
             params,
         })
     }
@@ -327,69 +415,102 @@ impl RateIntegratingGyro {
         (self.kp, self.kd)
     }
 
-    /// The Gauss–Markov bank realising the bias instability (rad/s).
+    /// The Gauss–Markov bank of the `bias_instability` term (rad/s).
     pub fn flicker_bank(&self) -> &GaussMarkovBank {
         &self.flicker
     }
 
-    /// The Gauss–Markov bank realising the `drift_psd` table (rad/s).
+    /// The Gauss–Markov bank of the `drift_psd` term, fitted to the table (rad/s).
     pub fn drift_table_bank(&self) -> &GaussMarkovBank {
         &self.table
     }
 
-    /// Drift (rad/s) from the held discrete state and the specific force.
+    /// Drift (rad/s): the bias, the noise ports that add to it and the g-sensitivities.
     #[inline]
-    fn drift(&self, xd: &[f64], f: &[f64]) -> f64 {
-        self.bias
-            + xd[XD_ARW]
-            + xd[XD_RRW]
-            + GaussMarkovBank::sum(&xd[XD_BANKS..])
-            + self.g_ia * f[0]
-            + self.g_sra * f[2]
-            + self.g_is * f[0] * f[2]
+    fn drift(&self, cx: &Ctx, f: &[f64]) -> f64 {
+        let mut d = self.bias + self.g_ia * f[0] + self.g_sra * f[2] + self.g_is * f[0] * f[2];
+        for &port in &self.drift_ports {
+            d += cx.u(port);
+        }
+        d
+    }
+
+    /// The pickoff reading θ + n_po.
+    #[inline]
+    fn pickoff(&self, cx: &Ctx, theta: f64) -> f64 {
+        match self.pickoff_port {
+            Some(port) => theta + cx.u(port),
+            None => theta,
+        }
     }
 
     /// Small-angle linear model about zero rates, zero specific force and θ = 0: states
-    /// `[θ, p]`, inputs `[case_rate(3), specific_force(3), torque_cmd]`, outputs `[float_angle,
-    /// indicated_rate, sensed_rate]`. Drops the second-order coning terms, the anisoelastic term,
-    /// the constant bias and the noise.
+    /// `[θ, p]`, inputs the block's input ports stacked in order — `[case_rate (3),
+    /// specific_force (3), torque_cmd]` then the enabled noise ports (`arw`,
+    /// `bias_instability`, `rrw`, `drift_psd`, `pickoff`, each present only when enabled) —
+    /// outputs `[float_angle, indicated_rate, sensed_rate]`. Drops the second-order coning terms,
+    /// the anisoelastic term and the constant bias; the noise ports enter exactly (linearly).
     pub fn small_angle_linear_model(&self) -> LinearModel {
         let (tau, h) = (self.params.time_constant_s, self.params.gain);
         let (kp, kd, s1) = (self.kp, self.kd, 1.0 + self.sf);
-        // ω_tg = kp θ + kd (p − ω_OA) + cmd
+        let ports = self.input_ports();
+        let m = input_column(&ports, ports.len());
+        let (w, f, cmd) = (
+            input_column(&ports, 0),
+            input_column(&ports, 1),
+            input_column(&ports, 2),
+        );
+        let (ia, oa, sra) = (0, 1, 2);
+        // States and outputs.
+        let (theta, p) = (0, 1);
+        let (float_angle, indicated, sensed) = (0, 1, 2);
+        // θ̇ = p − ω_OA; ω_tg = kp (θ + n_po) + kd (p − ω_OA) + cmd
         let mut a = DMatrix::zeros(2, 2);
-        let mut b = DMatrix::zeros(2, 7);
-        a[(0, 1)] = 1.0;
-        b[(0, 1)] = -1.0;
-        // τ ṗ = h(ω_IA + g_ia f_IA + g_sra f_SRA − ω_tg) − (p − ω_OA)
-        a[(1, 0)] = -h * kp / tau;
-        a[(1, 1)] = (-h * kd - 1.0) / tau;
-        b[(1, 0)] = h / tau;
-        b[(1, 1)] = (h * kd + 1.0) / tau;
-        b[(1, 3)] = h * self.g_ia / tau;
-        b[(1, 5)] = h * self.g_sra / tau;
-        b[(1, 6)] = -h / tau;
+        let mut b = DMatrix::zeros(2, m);
+        a[(theta, p)] = 1.0;
+        b[(theta, w + oa)] = -1.0;
+        // τ ṗ = h(ω_IA + g_ia f_IA + g_sra f_SRA + n_drift − ω_tg) − (p − ω_OA)
+        a[(p, theta)] = -h * kp / tau;
+        a[(p, p)] = (-h * kd - 1.0) / tau;
+        b[(p, w + ia)] = h / tau;
+        b[(p, w + oa)] = (h * kd + 1.0) / tau;
+        b[(p, f + ia)] = h * self.g_ia / tau;
+        b[(p, f + sra)] = h * self.g_sra / tau;
+        b[(p, cmd)] = -h / tau;
         let mut c = DMatrix::zeros(3, 2);
-        let mut d = DMatrix::zeros(3, 7);
-        c[(0, 0)] = 1.0;
-        c[(1, 0)] = s1 * kp;
-        c[(1, 1)] = s1 * kd;
-        d[(1, 1)] = -s1 * kd;
-        d[(1, 6)] = s1;
-        d[(2, 0)] = 1.0;
-        d[(2, 3)] = self.g_ia;
-        d[(2, 5)] = self.g_sra;
+        let mut d = DMatrix::zeros(3, m);
+        c[(float_angle, theta)] = 1.0;
+        c[(indicated, theta)] = s1 * kp;
+        c[(indicated, p)] = s1 * kd;
+        d[(indicated, w + oa)] = -s1 * kd;
+        d[(indicated, cmd)] = s1;
+        d[(sensed, w + ia)] = 1.0;
+        d[(sensed, f + ia)] = self.g_ia;
+        d[(sensed, f + sra)] = self.g_sra;
+        for &port in &self.drift_ports {
+            let n = input_column(&ports, port);
+            b[(p, n)] = h / tau;
+            d[(sensed, n)] = 1.0;
+        }
+        if let Some(port) = self.pickoff_port {
+            let n = input_column(&ports, port);
+            b[(p, n)] = -h * kp / tau;
+            d[(float_angle, n)] = 1.0;
+            d[(indicated, n)] = s1 * kp;
+        }
         LinearModel { a, b, c, d }
     }
 }
 
 impl Block for RateIntegratingGyro {
     fn input_ports(&self) -> Vec<PortSpec> {
-        vec![
+        let mut ports = vec![
             PortSpec::new("case_rate", 3, "rad/s"),
             PortSpec::new("specific_force", 3, "m/s^2"),
             PortSpec::scalar("torque_cmd", "rad/s"),
-        ]
+        ];
+        ports.extend(self.noise.specs());
+        ports
     }
 
     fn output_ports(&self) -> Vec<PortSpec> {
@@ -404,26 +525,20 @@ impl Block for RateIntegratingGyro {
         2
     }
 
-    fn discrete_states(&self) -> usize {
-        XD_BANKS + self.flicker.len() + self.table.len()
-    }
-
     fn direct_feedthrough(&self, input: usize, output: usize) -> bool {
-        match (input, output) {
-            (_, 0) => false,
-            (0, 1) => self.kd != 0.0,
-            (1, 1) => false,
-            (2, 1) => true,
-            (2, 2) => false,
-            _ => true,
+        let pickoff = Some(input) == self.pickoff_port;
+        match (output, input) {
+            // float_angle = θ + n_po
+            (0, _) => pickoff,
+            // indicated_rate = (1 + sf)·(kp·(θ + n_po) + kd·(p − ω_OA) + cmd)
+            (1, 0) => self.kd != 0.0,
+            (1, 2) => true,
+            (1, _) => pickoff && self.kp != 0.0,
+            // sensed_rate = ω_IA cos θ + ω_SRA sin θ + d(f, drift ports)
+            (_, 0 | 1) => true,
+            (_, 2) => false,
+            (_, _) => self.drift_ports.contains(&input),
         }
-    }
-
-    fn initial_state(&self, _xc: &mut [f64], xd: &mut [f64], seed: StreamSeed) {
-        let nf = self.flicker.len();
-        self.flicker
-            .init(&mut xd[XD_BANKS..XD_BANKS + nf], seed, "flicker");
-        self.table.init(&mut xd[XD_BANKS + nf..], seed, "drift_psd");
     }
 
     fn outputs(&self, cx: &Ctx, y: &mut Outputs) {
@@ -432,12 +547,12 @@ impl Block for RateIntegratingGyro {
         let cmd = cx.u(2);
         let (theta, p) = (cx.xc[0], cx.xc[1]);
         let theta_dot = p - w[1];
-        let po = theta + cx.xd[XD_PICKOFF];
+        let po = self.pickoff(cx, theta);
         let w_tg = self.kp * po + self.kd * theta_dot + cmd;
         let (s, c) = small_angle_sin_cos(theta);
         y.set(0, po);
         y.set(1, (1.0 + self.sf) * w_tg);
-        y.set(2, w[0] * c + w[2] * s + self.drift(cx.xd, f));
+        y.set(2, w[0] * c + w[2] * s + self.drift(cx, f));
     }
 
     fn derivatives(&self, cx: &Ctx, dx: &mut [f64]) {
@@ -446,29 +561,18 @@ impl Block for RateIntegratingGyro {
         let cmd = cx.u(2);
         let (theta, p) = (cx.xc[0], cx.xc[1]);
         let theta_dot = p - w[1];
-        let po = theta + cx.xd[XD_PICKOFF];
+        let po = self.pickoff(cx, theta);
         let w_tg = self.kp * po + self.kd * theta_dot + cmd;
         let (s, c) = small_angle_sin_cos(theta);
-        let sensed = w[0] * c + w[2] * s + self.drift(cx.xd, f);
+        let sensed = w[0] * c + w[2] * s + self.drift(cx, f);
         dx[0] = theta_dot;
         dx[1] = (self.params.gain * (sensed - w_tg) - theta_dot) / self.params.time_constant_s;
     }
+}
 
-    fn update_discrete(&self, cx: &Ctx, xd_next: &mut [f64]) {
-        let (step, h) = (cx.step, cx.h_s);
-        xd_next[XD_ARW] = white_sample(cx.seed, "arw", self.arw, step, h);
-        xd_next[XD_RRW] += random_walk_step(cx.seed, "rrw", self.rrw, step, h);
-        xd_next[XD_PICKOFF] = white_sample(cx.seed, "pickoff", self.pickoff, step, h);
-        let nf = self.flicker.len();
-        self.flicker.update(
-            &mut xd_next[XD_BANKS..XD_BANKS + nf],
-            cx.seed,
-            "flicker",
-            step,
-            h,
-        );
-        self.table
-            .update(&mut xd_next[XD_BANKS + nf..], cx.seed, "drift_psd", step, h);
+impl NoisySensor for RateIntegratingGyro {
+    fn noise_terms(&self) -> Vec<SensorNoise> {
+        self.noise.terms()
     }
 }
 
@@ -709,48 +813,149 @@ mod tests {
         }
     }
 
+    /// Every noise term enabled (the drift table with a Figure-12-like shape).
+    fn all_noise(loop_mode: GyroLoop) -> RateIntegratingGyroParams {
+        RateIntegratingGyroParams {
+            loop_mode,
+            arw_deg_per_sqrt_hr: 1e-3,
+            bias_instability_deg_per_hr: 1e-3,
+            rrw_deg_per_hr_per_sqrt_hr: 1e-3,
+            drift_psd: vec![[0.01, 1e-2], [0.1, 1e-4], [1.0, 1e-5]],
+            pickoff_noise_rad_per_sqrt_hz: 1e-7,
+            ..Default::default()
+        }
+    }
+
     #[test]
     fn small_angle_linear_model_is_the_jacobian_of_the_block() {
-        let p = RateIntegratingGyroParams {
-            scale_factor_error_ppm: 300.0,
-            anisoelastic_deg_per_hr_per_g2: 0.0,
-            bias_instability_deg_per_hr: 0.0,
-            ..Default::default()
-        };
-        let gyro = RateIntegratingGyro::new(p).unwrap();
-        let lm = gyro.small_angle_linear_model();
-        // The block's Jacobian at rest, by the dynamics crate's central-difference linearisation
-        // (the gyro declares no exact linear model).
-        let mut b = padsim_dynamics::DiagramBuilder::new();
-        let g = b.add("gyro", gyro);
-        for port in ["case_rate", "specific_force", "torque_cmd"] {
-            b.export_input(port, g, port);
-        }
-        for port in ["float_angle", "indicated_rate", "sensed_rate"] {
-            b.export_output(port, g, port);
-        }
-        let diagram = b.build().unwrap();
-        let op = padsim_dynamics::OperatingPoint {
-            t_s: 0.0,
-            state: None,
-            inputs: Vec::new(),
-        };
-        let num = padsim_dynamics::linearize(&diagram, &op).unwrap();
-        let close =
-            |name: &str, x: &nalgebra::DMatrix<f64>, y: &nalgebra::DMatrix<f64>, floor: f64| {
-                assert_eq!(x.shape(), y.shape(), "{name} shape");
-                for (i, j) in (0..x.nrows()).flat_map(|i| (0..x.ncols()).map(move |j| (i, j))) {
-                    let (a, e) = (x[(i, j)], y[(i, j)]);
+        for loop_mode in [GyroLoop::RateLoop, GyroLoop::OpenLoop] {
+            let p = RateIntegratingGyroParams {
+                scale_factor_error_ppm: 300.0,
+                anisoelastic_deg_per_hr_per_g2: 0.0,
+                ..all_noise(loop_mode)
+            };
+            let gyro = RateIntegratingGyro::new(p).unwrap();
+            let lm = gyro.small_angle_linear_model();
+            // The block's Jacobian at rest, by the dynamics crate's central-difference
+            // linearisation (the gyro declares no exact linear model), with every input port —
+            // the noise ports too, as the linear analysis sees them — exported in port order.
+            let ports = gyro.input_ports();
+            let mut b = padsim_dynamics::DiagramBuilder::new();
+            let g = b.add("gyro", gyro);
+            for port in &ports {
+                b.export_input(&port.name, g, &port.name);
+            }
+            for port in ["float_angle", "indicated_rate", "sensed_rate"] {
+                b.export_output(port, g, port);
+            }
+            let diagram = b.build().unwrap();
+            let op = padsim_dynamics::OperatingPoint {
+                t_s: 0.0,
+                state: None,
+                inputs: Vec::new(),
+            };
+            let num = padsim_dynamics::linearize(&diagram, &op).unwrap();
+            assert_eq!(
+                lm.b.ncols(),
+                7 + 5,
+                "{loop_mode:?}: one column per noise term"
+            );
+            let close =
+                |name: &str, x: &nalgebra::DMatrix<f64>, y: &nalgebra::DMatrix<f64>, floor: f64| {
+                    assert_eq!(x.shape(), y.shape(), "{name} shape");
+                    for (i, j) in (0..x.nrows()).flat_map(|i| (0..x.ncols()).map(move |j| (i, j))) {
+                        let (a, e) = (x[(i, j)], y[(i, j)]);
+                        assert!(
+                            (a - e).abs() <= 1e-6 * e.abs().max(floor),
+                            "{loop_mode:?} {name}[{i},{j}]: {a} vs {e}"
+                        );
+                    }
+                };
+            close("A", &num.a, &lm.a, 1.0);
+            close("C", &num.c, &lm.c, 1.0);
+            close("B", &num.b, &lm.b, 1e-6);
+            close("D", &num.d, &lm.d, 1e-6);
+            // Every input a port's output reads directly is declared as feedthrough (else the
+            // diagram's evaluation order would be wrong).
+            let gyro = diagram.block("gyro").unwrap();
+            for (k, port) in ports.iter().enumerate() {
+                let c0 = input_column(&ports, k);
+                for out in 0..3 {
+                    let reads = (c0..c0 + port.size).any(|j| lm.d[(out, j)] != 0.0);
                     assert!(
-                        (a - e).abs() <= 1e-6 * e.abs().max(floor),
-                        "{name}[{i},{j}]: {a} vs {e}"
+                        !reads || gyro.direct_feedthrough(k, out),
+                        "{loop_mode:?}: output {out} reads `{}` directly",
+                        port.name
                     );
                 }
-            };
-        close("A", &num.a, &lm.a, 1.0);
-        close("C", &num.c, &lm.c, 1.0);
-        close("B", &num.b, &lm.b, 1e-6);
-        close("D", &num.d, &lm.d, 1e-6);
+            }
+        }
+    }
+
+    #[test]
+    fn noise_ports_are_the_enabled_terms_in_order_with_their_units() {
+        let gyro = RateIntegratingGyro::new(all_noise(GyroLoop::RateLoop)).unwrap();
+        let terms = gyro.noise_terms();
+        let names: Vec<&str> = terms.iter().map(|t| t.term).collect();
+        assert_eq!(
+            names,
+            ["arw", "bias_instability", "rrw", "drift_psd", "pickoff"]
+        );
+        let ports = gyro.input_ports();
+        assert_eq!(ports.len(), 3 + terms.len());
+        for (port, t) in ports[3..].iter().zip(&terms) {
+            assert_eq!(*port, PortSpec::scalar(t.term, t.process.unit()));
+        }
+        let units: Vec<&str> = terms.iter().map(|t| t.process.unit()).collect();
+        assert_eq!(units, ["rad/s", "rad/s", "rad/s", "rad/s", "rad"]);
+        assert_eq!(gyro.discrete_states(), 0);
+        // The IEEE coefficients become one-sided levels 2N² (SI); the banks are the designs.
+        let h = 1e-3;
+        let n_arw = 1e-3 * DEG_PER_SQRT_HR_RAD_PER_SQRT_S;
+        assert!((terms[0].process.psd(0.0, h) / (2.0 * n_arw * n_arw) - 1.0).abs() < 1e-15);
+        assert!((terms[4].process.psd(0.0, h) / (2.0 * 1e-14) - 1.0).abs() < 1e-15);
+        let k = 1e-3 * DEG_PER_HR_PER_SQRT_HR_RAD_PER_S_PER_SQRT_S;
+        let f = 0.3;
+        let rrw = k * k / (2.0 * PI * PI * f * f);
+        assert!((terms[2].process.psd(f, h) / rrw - 1.0).abs() < 1e-15);
+        for (t, bank) in [
+            (&terms[1], gyro.flicker_bank()),
+            (&terms[3], gyro.drift_table_bank()),
+        ] {
+            // The held realisation's PSD tends to the bank's continuous PSD well below 1/h.
+            for f in [1e-3, 1e-2, 0.1] {
+                let r = t.process.psd(f, h) / bank.psd_one_sided(f);
+                assert!((r - 1.0).abs() < 1e-3, "{}: f {f}: {r}", t.term);
+            }
+        }
+        // Only the enabled terms have ports.
+        let one = RateIntegratingGyro::new(RateIntegratingGyroParams {
+            rrw_deg_per_hr_per_sqrt_hr: 1e-3,
+            ..quiet(GyroLoop::RateLoop)
+        })
+        .unwrap();
+        let names: Vec<String> = one.input_ports().into_iter().map(|p| p.name).collect();
+        assert_eq!(names, ["case_rate", "specific_force", "torque_cmd", "rrw"]);
+    }
+
+    #[test]
+    fn a_quiet_gyro_has_its_old_ports_and_no_discrete_state() {
+        for loop_mode in [GyroLoop::RateLoop, GyroLoop::OpenLoop] {
+            let gyro = RateIntegratingGyro::new(quiet(loop_mode)).unwrap();
+            assert_eq!(
+                gyro.input_ports(),
+                vec![
+                    PortSpec::new("case_rate", 3, "rad/s"),
+                    PortSpec::new("specific_force", 3, "m/s^2"),
+                    PortSpec::scalar("torque_cmd", "rad/s"),
+                ]
+            );
+            assert_eq!(gyro.output_ports().len(), 3);
+            assert_eq!(gyro.discrete_states(), 0);
+            assert!(gyro.noise_terms().is_empty());
+            let lm = gyro.small_angle_linear_model();
+            assert_eq!((lm.b.ncols(), lm.d.ncols()), (7, 7));
+        }
     }
 
     #[test]
@@ -885,26 +1090,6 @@ mod tests {
         ]);
         let err_dph = earth_rate_in_case(lat, &m)[0] / DEG_PER_HR_RAD_PER_S;
         assert!((err_dph - 7.292e-5).abs() < 1e-8, "{err_dph}");
-    }
-
-    #[test]
-    fn same_seed_is_bit_identical_and_streams_are_independent() {
-        let p = RateIntegratingGyroParams {
-            arw_deg_per_sqrt_hr: 1e-3,
-            rrw_deg_per_hr_per_sqrt_hr: 1e-3,
-            pickoff_noise_rad_per_sqrt_hz: 1e-7,
-            ..Default::default()
-        };
-        let gyro = RateIntegratingGyro::new(p).unwrap();
-        let run = |seed: u64| {
-            let hn = Harness::new(&gyro, 1e-3, seed);
-            let mut out = vec![];
-            hn.run(2000, |_, u| u.fill(0.0), |_, y| out.extend_from_slice(y));
-            out
-        };
-        let (a, b, c) = (run(7), run(7), run(8));
-        assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()));
-        assert!(a.iter().zip(&c).any(|(x, y)| x != y));
     }
 }
 

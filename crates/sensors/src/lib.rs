@@ -22,19 +22,33 @@
 //! - [`ForceRebalanceAccel`]: lag τa, bias, velocity random walk, bias instability, scale factor,
 //!   threshold and saturation ([`threshold_characteristic`], Figure 18, eqs. 45–49) and
 //!   sensitivity to angular acceleration.
-//! - [`SensorError`]: every rejected parameter, by name; [`GaussMarkovBank`]: the noise
-//!   realisation of bias instability and of tabulated PSDs.
+//! - [`SensorError`]: every rejected parameter, by name; [`GaussMarkovBank`]: the design (times
+//!   and sigmas) of bias instability and of tabulated PSDs, realised as a
+//!   `padsim_dynamics::blocks::GaussMarkovNoise`.
+//!
+//! **Noise is a disturbance** ([`disturbance`]). No sensor block holds noise state: every noise
+//! term (ARW, bias instability, RRW, drift table, pickoff, VRW, vial noise) is a separate noise
+//! source with an exact PSD feeding an input port of the sensor named after the term. Every
+//! sensor is a [`NoisySensor`]: [`NoisySensor::noise_terms`] lists its enabled terms as
+//! [`SensorNoise`] (`term` = port name, `process` = a `padsim_dynamics::NoiseProcess`), in port
+//! order; a disabled (zero) term has no port, so a quiet sensor has only its physical ports and no
+//! discrete state. In the time domain [`add_noisy`] adds the sensor and one source block per term,
+//! named `"{sensor}/{term}"` (so each term has its own stream, from (run seed, that name)), and
+//! returns the terms as `padsim_dynamics::Disturbance`s; for the linear analysis, export each
+//! term's port as the input `"{sensor}/{term}"` and weight it by the process's PSD.
 //!
 //! Units: SI inside; each parameter names its unit (`time_constant_s`, `arw_deg_per_sqrt_hr`,
 //! `resolution_arcsec`); conversions are in [`units`]. Noise conventions (one for the crate) are in
-//! [`noise`]: every white-noise coefficient is the IEEE random-walk coefficient `N` (Allan
-//! deviation `N/√τ`), every process draws from the block's own stream
-//! (`cx.seed.child(process)`), one sample held per step with variance `N²/h`.
+//! [`noise`]: PSDs are one-sided; every white-noise coefficient is the IEEE random-walk coefficient
+//! `N` (two-sided PSD `N²`, Allan deviation `N/√τ`), realised as
+//! `HeldWhiteNoise::from_ieee_coefficient(N)`: one sample held per step with variance `N²/h`.
 //!
 //! ```
 //! use padsim_dynamics::{DiagramBuilder, Integrator, NoObserver, SimOptions, Simulator};
 //! use padsim_sensors::units::{ARCSEC_RAD, G_STANDARD_M_PER_S2};
-//! use padsim_sensors::{LevelVial, LevelVialParams, RateIntegratingGyro, RateIntegratingGyroParams};
+//! use padsim_sensors::{
+//!     LevelVial, LevelVialParams, RateIntegratingGyro, RateIntegratingGyroParams, add_noisy,
+//! };
 //!
 //! // Parameters come from scenario files (strict: unknown keys are errors), defaults fill in.
 //! let params: LevelVialParams = toml::from_str("resolution_arcsec = 0.0").unwrap();
@@ -55,6 +69,20 @@
 //! let reading = sim.output("reading")[0] / ARCSEC_RAD;
 //! assert!((reading - 2.0 * (1.0 - (-1.0f64).exp())).abs() < 1e-9);
 //!
+//! // A noisy gyro: each noise term is a source block feeding the port of the same name.
+//! let noisy = RateIntegratingGyroParams { arw_deg_per_sqrt_hr: 1e-3, ..Default::default() };
+//! let mut b = DiagramBuilder::new();
+//! let (gyro, noise) = add_noisy(&mut b, "gyro", RateIntegratingGyro::new(noisy).unwrap());
+//! let names: Vec<&str> = noise.iter().map(|d| d.name.as_str()).collect();
+//! assert_eq!(names, ["gyro/arw", "gyro/bias_instability"]); // the default B is 1e-4 deg/hr
+//! for port in ["case_rate", "specific_force", "torque_cmd"] {
+//!     b.export_input(port, gyro, port);
+//! }
+//! b.export_output("rate", gyro, "indicated_rate");
+//! let diagram = b.build().unwrap();
+//! let opts = SimOptions { step_s: 1e-3, ..opts };
+//! Simulator::new(&diagram, opts).unwrap().run_steps(100, &mut NoObserver).unwrap();
+//!
 //! // Bad input is an error naming the parameter, never a panic.
 //! let bad = RateIntegratingGyroParams { time_constant_s: -1.0, ..Default::default() };
 //! let err = RateIntegratingGyro::new(bad).unwrap_err();
@@ -62,6 +90,7 @@
 //! ```
 
 pub mod accel;
+pub mod disturbance;
 pub mod error;
 pub mod gyro;
 pub mod noise;
@@ -73,6 +102,7 @@ pub mod units;
 pub mod vial;
 
 pub use accel::{ForceRebalanceAccel, ForceRebalanceAccelParams, threshold_characteristic};
+pub use disturbance::{NoisySensor, SensorNoise, add_noisy};
 pub use error::SensorError;
 pub use gyro::{GyroLoop, RateIntegratingGyro, RateIntegratingGyroParams, earth_rate_in_case};
 pub use noise::GaussMarkovBank;

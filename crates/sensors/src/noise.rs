@@ -1,15 +1,26 @@
-//! Noise processes shared by the sensors, each drawn from a block's own stream.
+//! The crate's noise conventions, and the Gauss–Markov banks that realise bias instability and
+//! tabulated drift PSDs.
 //!
-//! Conventions (one for the whole crate):
+//! Every noise term of a sensor is a disturbance (see [`crate::disturbance`]): a noise source
+//! block of [`padsim_dynamics::blocks`] feeding an input port of the sensor, realised in the time
+//! domain from its own stream and weighted by its exact PSD ([`NoiseProcess::psd`]) in the linear
+//! analysis. Conventions (one for the whole crate):
+//! - PSDs are **one-sided** (unit²/Hz over `f ≥ 0`) everywhere in padsim: [`NoiseProcess::psd`],
+//!   the `drift_psd` tables, [`GaussMarkovBank::psd_one_sided`].
 //! - A white-noise coefficient `N` named `*_per_sqrt_hz` (or `*_per_sqrt_hr`) is the IEEE Std
-//!   952/1293 random-walk coefficient: `N²` is the *two-sided* PSD (the one-sided PSD is `2N²`) and
-//!   the Allan deviation is `σ(τ) = N/√τ`. Over a step `h` the simulator holds one sample of
-//!   variance `N²/h` (= one-sided PSD / (2h)), so the Allan variance at `τ = m·h` is exactly `N²/τ`.
-//! - A random walk with coefficient `K` (rate random walk) is updated exactly in discrete time,
-//!   `b[n+1] = b[n] + K·√h·w[n]`; its Allan variance is `K²τ/3 + K²h²/(6τ)` (→ `K²τ/3`).
+//!   952/1293 random-walk coefficient: `N²` is the *two-sided* PSD, so the one-sided PSD is `2N²`
+//!   and the Allan deviation is `σ(τ) = N/√τ`. Its process is
+//!   [`HeldWhiteNoise::from_ieee_coefficient`]`(N)`: one sample of variance `N²/h` held per step
+//!   `h` (= one-sided PSD / (2h)), PSD `2N²·sinc²(πfh)`, Allan variance at `τ = m·h` exactly
+//!   `N²/τ`.
+//! - A random walk of coefficient `K` (rate random walk) is [`RandomWalkNoise`]`(K)`:
+//!   `b[n+1] = b[n] + K·√h·w[n]`, one-sided PSD `K²/(2π²f²)`, Allan variance
+//!   `K²τ/3 + K²h²/(6τ)` (→ `K²τ/3`).
 //! - A first-order Gauss–Markov state (variance `σ²`, correlation time `T`) is updated exactly:
 //!   `x[n+1] = φ·x[n] + σ·√(1−φ²)·w[n]` with `φ = exp(−h/T)`; its one-sided PSD is
-//!   `4σ²T / (1 + (2πfT)²)`.
+//!   `4σ²T / (1 + (2πfT)²)` in the continuous-time limit. A [`GaussMarkovBank`] (correlation
+//!   times and standard deviations) is realised by one [`GaussMarkovNoise`] (the sum of
+//!   independent states, each started from its stationary law): [`GaussMarkovBank::noise`].
 //! - Bias instability `B` (flicker; IEEE Std 952's `S(f) = B²/(2πf)` is, like `N²`, the two-sided
 //!   PSD, so the one-sided PSD is `B²/(πf)` and the Allan floor `√(2 ln 2/π)·B = 0.664·B`) is a sum
 //!   of Gauss–Markov states with correlation times spaced [`FLICKER_POLES_PER_DECADE`] per decade
@@ -20,44 +31,22 @@
 //!   2 % of `0.664·B` for `30·T_min ≤ τ ≤ T_max/10`, falling off outside. The parameters name that
 //!   flat range of τ; the poles are placed accordingly (see [`GaussMarkovBank::flicker`]).
 //!
-//! Each process draws sample `n` with [`padsim_random::normal_at`]`(seed.child(name), n)`, so its
-//! realisation depends only on (scenario seed, block name, process name, step index).
+//! Each term's source block is named `"{sensor}/{term}"` ([`crate::add_noisy`]) and draws sample
+//! `n` from the stream of (run seed, that name), so its realisation depends only on (run seed,
+//! sensor name, term, step index).
+//!
+//! [`NoiseProcess::psd`]: padsim_dynamics::NoiseProcess::psd
+//! [`HeldWhiteNoise::from_ieee_coefficient`]: padsim_dynamics::blocks::HeldWhiteNoise::from_ieee_coefficient
+//! [`RandomWalkNoise`]: padsim_dynamics::blocks::RandomWalkNoise
 
-use padsim_random::{StreamSeed, normal_at};
+use padsim_dynamics::DynamicsError;
+use padsim_dynamics::blocks::GaussMarkovNoise;
 
 /// Number of Gauss–Markov poles per decade of correlation time used to build flicker noise.
 pub const FLICKER_POLES_PER_DECADE: f64 = 3.0;
 
-/// Index used for the initial (stationary) draw of a Gauss–Markov state: never a step index.
-const INIT_INDEX: u64 = u64::MAX / 4;
-
-/// One held white-noise sample of coefficient `n_coef` (√(two-sided PSD)) for step `step` of
-/// length `h_s`.
-#[inline]
-pub(crate) fn white_sample(seed: StreamSeed, name: &str, n_coef: f64, step: u64, h_s: f64) -> f64 {
-    if n_coef == 0.0 {
-        return 0.0;
-    }
-    n_coef / h_s.sqrt() * normal_at(seed.child(name), step)
-}
-
-/// One step of a random walk of coefficient `k_coef` (value unit per √s).
-#[inline]
-pub(crate) fn random_walk_step(
-    seed: StreamSeed,
-    name: &str,
-    k_coef: f64,
-    step: u64,
-    h_s: f64,
-) -> f64 {
-    if k_coef == 0.0 {
-        return 0.0;
-    }
-    k_coef * h_s.sqrt() * normal_at(seed.child(name), step)
-}
-
 /// A bank of independent first-order Gauss–Markov states, each with its own correlation time and
-/// standard deviation. The states live in the simulator's discrete state; this holds parameters.
+/// standard deviation: the design of a noise term, realised by [`GaussMarkovBank::noise`].
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct GaussMarkovBank {
     /// Correlation time of each state (s).
@@ -99,7 +88,8 @@ impl GaussMarkovBank {
         self.times_s.is_empty()
     }
 
-    /// The bank's one-sided PSD at `f_hz` (value unit² / Hz), in the continuous-time limit.
+    /// The bank's one-sided PSD at `f_hz` (value unit² / Hz), in the continuous-time limit
+    /// (the realisation's exact PSD at a step `h` is its [`GaussMarkovNoise`]'s `psd(f, h)`).
     pub fn psd_one_sided(&self, f_hz: f64) -> f64 {
         self.times_s
             .iter()
@@ -111,35 +101,13 @@ impl GaussMarkovBank {
             .sum()
     }
 
-    /// Draw the stationary initial state.
-    pub(crate) fn init(&self, xd: &mut [f64], seed: StreamSeed, name: &str) {
-        let s = seed.child(name);
-        for (i, (x, &sigma)) in xd.iter_mut().zip(&self.sigmas).enumerate() {
-            *x = sigma * normal_at(s.child_index(i as u64), INIT_INDEX);
-        }
-    }
-
-    /// Exact discrete update over a step `h_s`.
-    pub(crate) fn update(&self, xd: &mut [f64], seed: StreamSeed, name: &str, step: u64, h_s: f64) {
-        let s = seed.child(name);
-        for (i, ((x, &t), &sigma)) in xd
-            .iter_mut()
-            .zip(&self.times_s)
-            .zip(&self.sigmas)
-            .enumerate()
-        {
-            // φ = e^(−h/T) and 1 − φ² = −m·(2 + m) with m = e^(−h/T) − 1, from one expm1.
-            let m = (-h_s / t).exp_m1();
-            let phi = 1.0 + m;
-            let q = sigma * (-m * (2.0 + m)).sqrt();
-            *x = phi * *x + q * normal_at(s.child_index(i as u64), step);
-        }
-    }
-
-    /// Sum of the states.
-    #[inline]
-    pub(crate) fn sum(xd: &[f64]) -> f64 {
-        xd.iter().sum()
+    /// The realisation: one [`GaussMarkovNoise`] source of these states, output in `unit`
+    /// (identically zero for an empty bank).
+    ///
+    /// # Errors
+    /// A non-positive or non-finite correlation time, a negative or non-finite sigma.
+    pub fn noise(&self, unit: &str) -> Result<GaussMarkovNoise, DynamicsError> {
+        GaussMarkovNoise::new(self.times_s.clone(), self.sigmas.clone(), unit)
     }
 }
 

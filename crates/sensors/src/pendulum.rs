@@ -13,11 +13,14 @@
 //! `z̈ = −ωn²·z − 2βωn·ż − 2βωn·θ̇₀ + ωn²·a/g`, so the inputs are `tilt` θ₀ (rad), `tilt_rate`
 //! θ̇₀ (rad/s, the case's angular rate about the pendulum axis; it must be the derivative of
 //! `tilt`) and `accel` a (m/s²). Every block here is linear and returns its exact linear model.
+//! None has a noise term: each is a [`NoisySensor`] with no terms, so [`crate::add_noisy`] adds it
+//! like any other sensor.
 
 use nalgebra::DMatrix;
 use padsim_dynamics::{Block, Ctx, LinearModel, Outputs, PortSpec};
 use serde::{Deserialize, Serialize};
 
+use crate::disturbance::{NoisySensor, SensorNoise};
 use crate::error::{Check, SensorError};
 use crate::units::G_STANDARD_M_PER_S2;
 
@@ -188,6 +191,12 @@ macro_rules! pendulum_block {
                     c: DMatrix::from_row_slice(1, 2, &[Self::SCALE, 0.0]),
                     d: DMatrix::from_row_slice(1, 3, &[Self::SCALE, 0.0, 0.0]),
                 })
+            }
+        }
+
+        impl NoisySensor for $block {
+            fn noise_terms(&self) -> Vec<SensorNoise> {
+                Vec::new()
             }
         }
     };
@@ -384,6 +393,12 @@ impl Block for RestrainedPendulum {
     }
     fn linear_model(&self) -> Option<LinearModel> {
         Some(self.model.clone())
+    }
+}
+
+impl NoisySensor for RestrainedPendulum {
+    fn noise_terms(&self) -> Vec<SensorNoise> {
+        Vec::new()
     }
 }
 

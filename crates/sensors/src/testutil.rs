@@ -81,13 +81,6 @@ impl<'a, B: Block> Harness<'a, B> {
         dx
     }
 
-    pub fn discrete_update(&self, step: u64, xd: &[f64], u: &[f64], xc: &[f64]) -> Vec<f64> {
-        let mut next = xd.to_vec();
-        let cx = self.ctx(step as f64 * self.h_s, step, xc, xd, u);
-        self.block.update_discrete(&cx, &mut next);
-        next
-    }
-
     /// Run `n` steps with inputs `u(t)`, calling `observe(t_{n+1}, outputs)` after each step.
     pub fn run(
         &self,

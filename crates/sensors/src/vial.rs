@@ -1,11 +1,12 @@
 //! The level vial (the MIT platform's tilt transducer, Figures 4–6, eqs. 1–3).
 
 use nalgebra::DMatrix;
+use padsim_dynamics::blocks::HeldWhiteNoise;
 use padsim_dynamics::{Block, Ctx, LinearModel, Outputs, PortSpec};
 use serde::{Deserialize, Serialize};
 
+use crate::disturbance::{NoisePorts, NoisySensor, SensorNoise, input_column, noise_process};
 use crate::error::{Check, SensorError};
-use crate::noise::white_sample;
 use crate::units::{ARCSEC_RAD, G_STANDARD_M_PER_S2};
 
 /// Parameters of a [`LevelVial`].
@@ -18,7 +19,7 @@ pub struct LevelVialParams {
     /// Output quantisation step (arcsec); 0 = continuous output. Default 0.
     pub resolution_arcsec: f64,
     /// White reading noise, IEEE random-walk coefficient `N` (arcsec/√Hz: `N²` is the two-sided
-    /// PSD, one sample of variance `N²/h` is held per step). Default 0.
+    /// PSD, one sample of variance `N²/h` is held per step): the `noise` port's process. Default 0.
     pub noise_arcsec_per_sqrt_hz: f64,
 }
 
@@ -49,29 +50,53 @@ impl LevelVialParams {
 ///
 /// - Inputs: `tilt` (1, rad) — the case's tilt θ₀ from the true vertical about the vial's
 ///   sensitive axis; `accel` (1, m/s²) — horizontal acceleration along the sensitive axis, signed
-///   so that `a = g·θ` reads exactly like a tilt θ (g = 9.80665 m/s²).
+///   so that `a = g·θ` reads exactly like a tilt θ (g = 9.80665 m/s²); `noise` (1, rad), only
+///   when `noise_arcsec_per_sqrt_hz > 0` — the white reading noise `n`,
+///   [`HeldWhiteNoise::from_ieee_coefficient`] of `noise_arcsec_per_sqrt_hz`
+///   ([`NoisySensor::noise_terms`]; feed it with [`crate::add_noisy`]).
 /// - Output: `indicated_tilt` (1, rad).
-/// - Continuous state: the bubble's reading `x` (rad). Discrete state: the held noise sample
-///   (only when `noise_arcsec_per_sqrt_hz > 0`).
-/// - Equation: `τ₁·ẋ = θ₀ + a/g − x`; output `q(x + n)`, with `q` rounding to the resolution and
-///   `n` the held white noise. This is the transducer of the note's Figure 5 (lag `1/(1 + τ₁s)`
-///   in the loop of eqs. 1–3). The vial cannot tell a tilt from a horizontal acceleration.
-/// - Linear model: exact (`ẋ = −x/τ₁ + θ₀/τ₁ + a/(gτ₁)`, `y = x`) when the resolution and the
-///   noise are 0; `None` otherwise.
+/// - Continuous state: the bubble's reading `x` (rad). No discrete state.
+/// - Parameters: [`LevelVialParams`].
+/// - Equation: `τ₁·ẋ = θ₀ + a/g − x`; output `q(x + n)`, with `q` rounding to the resolution.
+///   This is the transducer of the note's Figure 5 (lag `1/(1 + τ₁s)` in the loop of eqs. 1–3).
+///   The vial cannot tell a tilt from a horizontal acceleration.
+/// - Linear model: exact when the resolution is 0: `ẋ = −x/τ₁ + θ₀/τ₁ + a/(gτ₁)`, `y = x + n`
+///   (inputs `[tilt, accel]`, then `noise` when enabled); `None` when quantised.
 #[derive(Clone, Debug)]
 pub struct LevelVial {
     params: LevelVialParams,
     resolution_rad: f64,
-    noise_rad: f64,
+    noise: NoisePorts,
+    /// Input port of the reading noise, if enabled.
+    noise_port: Option<usize>,
 }
 
 impl LevelVial {
+    /// Noise term and input port `noise`: white reading noise (rad).
+    pub const NOISE: &'static str = "noise";
+    /// Number of physical input ports (`tilt`, `accel`), before the noise port.
+    const PHYSICAL_INPUTS: usize = 2;
+
     /// A vial from validated parameters.
     pub fn new(params: LevelVialParams) -> Result<Self, SensorError> {
         params.validate()?;
+        let n = params.noise_arcsec_per_sqrt_hz * ARCSEC_RAD;
+        let noise = NoisePorts::new(
+            Self::PHYSICAL_INPUTS,
+            [SensorNoise {
+                term: Self::NOISE,
+                process: noise_process(
+                    "LevelVial",
+                    "noise_arcsec_per_sqrt_hz",
+                    params.noise_arcsec_per_sqrt_hz,
+                    HeldWhiteNoise::from_ieee_coefficient(n, "rad"),
+                )?,
+            }],
+        );
         Ok(LevelVial {
             resolution_rad: params.resolution_arcsec * ARCSEC_RAD,
-            noise_rad: params.noise_arcsec_per_sqrt_hz * ARCSEC_RAD,
+            noise_port: noise.port(Self::NOISE),
+            noise,
             params,
         })
     }
@@ -84,10 +109,12 @@ impl LevelVial {
 
 impl Block for LevelVial {
     fn input_ports(&self) -> Vec<PortSpec> {
-        vec![
+        let mut ports = vec![
             PortSpec::scalar("tilt", "rad"),
             PortSpec::scalar("accel", "m/s^2"),
-        ]
+        ];
+        ports.extend(self.noise.specs());
+        ports
     }
 
     fn output_ports(&self) -> Vec<PortSpec> {
@@ -98,18 +125,14 @@ impl Block for LevelVial {
         1
     }
 
-    fn discrete_states(&self) -> usize {
-        usize::from(self.noise_rad > 0.0)
-    }
-
-    fn direct_feedthrough(&self, _input: usize, _output: usize) -> bool {
-        false
+    fn direct_feedthrough(&self, input: usize, _output: usize) -> bool {
+        Some(input) == self.noise_port
     }
 
     fn outputs(&self, cx: &Ctx, y: &mut Outputs) {
         let mut v = cx.xc[0];
-        if self.noise_rad > 0.0 {
-            v += cx.xd[0];
+        if let Some(port) = self.noise_port {
+            v += cx.u(port);
         }
         if self.resolution_rad > 0.0 {
             v = (v / self.resolution_rad).round() * self.resolution_rad;
@@ -122,23 +145,32 @@ impl Block for LevelVial {
         dx[0] = (apparent - cx.xc[0]) / self.params.time_constant_s;
     }
 
-    fn update_discrete(&self, cx: &Ctx, xd_next: &mut [f64]) {
-        if self.noise_rad > 0.0 {
-            xd_next[0] = white_sample(cx.seed, "noise", self.noise_rad, cx.step, cx.h_s);
-        }
-    }
-
     fn linear_model(&self) -> Option<LinearModel> {
-        if self.noise_rad > 0.0 || self.resolution_rad > 0.0 {
+        if self.resolution_rad > 0.0 {
             return None;
         }
         let t = self.params.time_constant_s;
+        let ports = self.input_ports();
+        let m = input_column(&ports, ports.len());
+        let mut b = DMatrix::zeros(1, m);
+        b[(0, input_column(&ports, 0))] = 1.0 / t;
+        b[(0, input_column(&ports, 1))] = 1.0 / (G_STANDARD_M_PER_S2 * t);
+        let mut d = DMatrix::zeros(1, m);
+        if let Some(port) = self.noise_port {
+            d[(0, input_column(&ports, port))] = 1.0;
+        }
         Some(LinearModel {
             a: DMatrix::from_element(1, 1, -1.0 / t),
-            b: DMatrix::from_row_slice(1, 2, &[1.0 / t, 1.0 / (G_STANDARD_M_PER_S2 * t)]),
+            b,
             c: DMatrix::from_element(1, 1, 1.0),
-            d: DMatrix::zeros(1, 2),
+            d,
         })
+    }
+}
+
+impl NoisySensor for LevelVial {
+    fn noise_terms(&self) -> Vec<SensorNoise> {
+        self.noise.terms()
     }
 }
 
@@ -200,7 +232,7 @@ mod tests {
     }
 
     #[test]
-    fn resolution_quantises_and_noise_has_the_held_variance() {
+    fn resolution_quantises_and_noise_is_a_port_with_the_held_level() {
         let p = LevelVialParams {
             resolution_arcsec: 1.0,
             ..Default::default()
@@ -210,26 +242,55 @@ mod tests {
         let h = Harness::new(&vial, 0.1, 3);
         let y = h.outputs_with(&[2.4 * ARCSEC_RAD], &[], &[0.0, 0.0]);
         assert!((y[0] - 2.0 * ARCSEC_RAD).abs() < 1e-18);
-        // Noise: the held sample has variance N²/h.
+        // Noise: a `noise` port whose held sample has variance N²/h (one-sided level 2N²),
+        // added to the reading before quantisation.
         let p = LevelVialParams {
             noise_arcsec_per_sqrt_hz: 2.0,
+            resolution_arcsec: 1.0,
             ..Default::default()
         };
         let vial = LevelVial::new(p).unwrap();
-        let h_s = 0.04;
-        let hv = Harness::new(&vial, h_s, 11);
-        let m = 50_000u64;
-        let mut s2 = 0.0;
-        for k in 0..m {
-            let xd = hv.discrete_update(k, &[0.0], &[0.0, 0.0], &[0.0]);
-            s2 += xd[0] * xd[0];
-        }
-        let var = s2 / m as f64;
-        let want = (2.0 * ARCSEC_RAD).powi(2) / h_s;
-        // Standard error of a variance estimate from m normal samples: √(2/m).
-        assert!(
-            (var / want - 1.0).abs() < 4.0 * (2.0 / m as f64).sqrt(),
-            "{var} vs {want}"
+        let terms = vial.noise_terms();
+        assert_eq!(terms.len(), 1);
+        assert_eq!(terms[0].term, "noise");
+        assert_eq!(vial.input_ports()[2], PortSpec::scalar("noise", "rad"));
+        assert_eq!(vial.discrete_states(), 0);
+        let n = 2.0 * ARCSEC_RAD;
+        assert!((terms[0].process.psd(0.0, 0.04) / (2.0 * n * n) - 1.0).abs() < 1e-15);
+        let hv = Harness::new(&vial, 0.04, 0);
+        let y = hv.outputs_with(&[2.4 * ARCSEC_RAD], &[], &[0.0, 0.0, 0.7 * ARCSEC_RAD]);
+        assert!((y[0] - 3.0 * ARCSEC_RAD).abs() < 1e-18);
+        assert!(vial.direct_feedthrough(2, 0) && !vial.direct_feedthrough(0, 0));
+    }
+
+    #[test]
+    fn a_quiet_vial_has_its_old_ports_no_discrete_state_and_an_exact_model() {
+        let vial = LevelVial::new(LevelVialParams::default()).unwrap();
+        assert_eq!(
+            vial.input_ports(),
+            vec![
+                PortSpec::scalar("tilt", "rad"),
+                PortSpec::scalar("accel", "m/s^2"),
+            ]
         );
+        assert_eq!(vial.discrete_states(), 0);
+        assert!(vial.noise_terms().is_empty());
+        assert_eq!(vial.linear_model().unwrap().b.ncols(), 2);
+    }
+
+    #[test]
+    fn a_noisy_vial_keeps_an_exact_linear_model_with_the_noise_column() {
+        let vial = LevelVial::new(LevelVialParams {
+            noise_arcsec_per_sqrt_hz: 0.5,
+            ..Default::default()
+        })
+        .unwrap();
+        let lm = vial.linear_model().unwrap();
+        let t = 10.0;
+        assert_eq!(
+            lm.b.as_slice(),
+            &[1.0 / t, 1.0 / (G_STANDARD_M_PER_S2 * t), 0.0]
+        );
+        assert_eq!(lm.d.as_slice(), &[0.0, 0.0, 1.0]);
     }
 }

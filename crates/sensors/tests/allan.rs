@@ -1,6 +1,7 @@
 //! The overlapping Allan deviation of a simulated static gyro recovers the IEEE Std 952 terms
 //! N (at τ = 1 s), B (the flat floor / 0.664) and K (at τ = 3 s) set in its parameters, one run
-//! per term, through the `padsim-dynamics` simulator.
+//! per term, through the `padsim-dynamics` simulator, each term fed to its port by its own noise
+//! source (`padsim_sensors::add_noisy`).
 //!
 //! Tolerances are computed from the run length: the estimate's relative standard deviation is
 //! `1/√(2·edf)` with the equivalent degrees of freedom of the overlapping estimator (Howe, Allan &
@@ -9,37 +10,20 @@
 //! `edf ≈ (N−2)/m·((N−1)² − 3m(N−1) + 4m²)/(N−3)²`. Each test checks 4σ and that the brief's
 //! 10 % is several σ.
 
-use padsim_dynamics::{DiagramBuilder, Integrator, SignalView, SimOptions, Simulator};
+mod common;
+
+use padsim_dynamics::Integrator;
 use padsim_sensors::units::{
     DEG_PER_HR_PER_SQRT_HR_RAD_PER_S_PER_SQRT_S, DEG_PER_HR_RAD_PER_S,
     DEG_PER_SQRT_HR_RAD_PER_SQRT_S,
 };
 use padsim_sensors::{GyroLoop, RateIntegratingGyro, RateIntegratingGyroParams};
 
-/// `n` RK4 steps of `d` at step `h_s` with run seed `seed`, recording exported output `name`.
-fn record(d: &padsim_dynamics::Diagram, name: &str, h_s: f64, n: u64, seed: u64) -> Vec<f64> {
-    let opts = SimOptions {
-        step_s: h_s,
-        method: Integrator::Rk4,
-        seed,
-        t0_s: 0.0,
-    };
-    let mut sim = Simulator::new(d, opts).unwrap();
-    let mut out = Vec::with_capacity(n as usize);
-    let mut obs = |_t: f64, _k: u64, v: &SignalView| out.push(v.get(name).unwrap()[0]);
-    sim.run_steps(n, &mut obs).unwrap();
-    out
-}
-
-/// Static, open-loop gyro with only the named noise terms; returns `n` samples of `sensed_rate`.
+/// Static, open-loop gyro with only the named noise terms, each fed by its source through
+/// `add_noisy`; returns `n` RK4 samples of `sensed_rate`.
 fn static_gyro_rate(p: RateIntegratingGyroParams, h_s: f64, n: u64, seed: u64) -> Vec<f64> {
-    let mut b = DiagramBuilder::new();
-    let g = b.add("gyro", RateIntegratingGyro::new(p).unwrap());
-    b.export_input("case_rate", g, "case_rate");
-    b.export_input("specific_force", g, "specific_force");
-    b.export_input("torque_cmd", g, "torque_cmd");
-    b.export_output("rate", g, "sensed_rate");
-    record(&b.build().unwrap(), "rate", h_s, n, seed)
+    let d = common::single("gyro", RateIntegratingGyro::new(p).unwrap(), "sensed_rate");
+    common::record(&d, "y", common::opts(h_s, Integrator::Rk4, seed), n)
 }
 
 fn quiet() -> RateIntegratingGyroParams {
@@ -169,19 +153,17 @@ fn rrw_k_is_read_at_three_seconds() {
     assert!(err.abs() < 4.0 * s, "K read-out off by {err} (σ {s})");
 }
 
-/// Static force-rebalance accelerometer: `indicated_accel` samples.
+/// Static force-rebalance accelerometer, its noise terms fed through `add_noisy`:
+/// `indicated_accel` samples.
 fn static_accel(
     p: padsim_sensors::ForceRebalanceAccelParams,
     h_s: f64,
     n: u64,
     seed: u64,
 ) -> Vec<f64> {
-    let mut b = DiagramBuilder::new();
-    let a = b.add("acc", padsim_sensors::ForceRebalanceAccel::new(p).unwrap());
-    b.export_input("accel", a, "accel");
-    b.export_input("angular_accel", a, "angular_accel");
-    b.export_output("y", a, "indicated_accel");
-    record(&b.build().unwrap(), "y", h_s, n, seed)
+    let acc = padsim_sensors::ForceRebalanceAccel::new(p).unwrap();
+    let d = common::single("acc", acc, "indicated_accel");
+    common::record(&d, "y", common::opts(h_s, Integrator::Rk4, seed), n)
 }
 
 #[test]

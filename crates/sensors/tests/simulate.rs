@@ -1,32 +1,14 @@
-//! Sensors inside `padsim-dynamics` diagrams: building, stepping, determinism by block name,
+//! Sensors inside `padsim-dynamics` diagrams, their noise terms fed by their sources through
+//! `add_noisy`: building, stepping, the sources' names and streams, determinism by block name,
 //! the level vial's tilt/acceleration equivalence under the exact ZOH path, a time-domain point
 //! of the corrected eq. 43, and the realised drift-table PSD.
 
-use padsim_dynamics::{
-    Block, Diagram, DiagramBuilder, Integrator, SignalView, SimOptions, Simulator,
-};
+mod common;
+
+use common::{opts, single};
+use padsim_dynamics::{Block, Diagram, DiagramBuilder, Integrator, SignalView, Simulator};
 use padsim_sensors::units::{ARCSEC_RAD, DEG_PER_HR_RAD_PER_S, G_STANDARD_M_PER_S2};
 use padsim_sensors::*;
-
-fn single(name: &str, block: impl Block + 'static, out: &str) -> Diagram {
-    let ports = block.input_ports();
-    let mut b = DiagramBuilder::new();
-    let id = b.add(name, block);
-    for p in &ports {
-        b.export_input(&p.name, id, &p.name);
-    }
-    b.export_output("y", id, out);
-    b.build().unwrap()
-}
-
-fn opts(step_s: f64, method: Integrator, seed: u64) -> SimOptions {
-    SimOptions {
-        step_s,
-        method,
-        seed,
-        t0_s: 0.0,
-    }
-}
 
 #[test]
 fn every_sensor_builds_and_steps_in_a_diagram() {
@@ -96,6 +78,65 @@ fn every_sensor_builds_and_steps_in_a_diagram() {
     }
 }
 
+/// Every gyro noise term enabled.
+fn noisy_gyro() -> RateIntegratingGyroParams {
+    RateIntegratingGyroParams {
+        arw_deg_per_sqrt_hr: 1e-3,
+        bias_instability_deg_per_hr: 1e-3,
+        rrw_deg_per_hr_per_sqrt_hr: 1e-3,
+        drift_psd: vec![[0.01, 1e-2], [0.1, 1e-4], [1.0, 1e-5]],
+        pickoff_noise_rad_per_sqrt_hz: 1e-7,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn add_noisy_adds_one_named_source_per_term_and_none_for_a_quiet_sensor() {
+    let gyro = RateIntegratingGyro::new(noisy_gyro()).unwrap();
+    let terms = gyro.noise_terms();
+    let bank_states = gyro.flicker_bank().len() + gyro.drift_table_bank().len();
+    let mut b = DiagramBuilder::new();
+    let (id, dist) = add_noisy(&mut b, "gyro", gyro);
+    assert_eq!(id.index(), 0);
+    let names: Vec<&str> = dist.iter().map(|d| d.name.as_str()).collect();
+    let want = [
+        "gyro/arw",
+        "gyro/bias_instability",
+        "gyro/rrw",
+        "gyro/drift_psd",
+        "gyro/pickoff",
+    ];
+    assert_eq!(names, want);
+    let mut blocks = vec!["gyro"];
+    blocks.extend(want);
+    assert_eq!(b.block_names(), blocks);
+    // The disturbances carry the terms' own processes.
+    for (d, t) in dist.iter().zip(&terms) {
+        let f = 0.37;
+        assert_eq!(d.process.psd(f, 1e-3), t.process.psd(f, 1e-3), "{}", d.name);
+        assert_eq!(d.process.unit(), t.process.unit());
+    }
+    // Every noise port is connected: the diagram builds with only the physical inputs exported.
+    for port in ["case_rate", "specific_force", "torque_cmd"] {
+        b.export_input(port, id, port);
+    }
+    b.export_output("y", id, "indicated_rate");
+    let d = b.build().unwrap();
+    assert_eq!(
+        d.input_names(),
+        ["case_rate", "specific_force", "torque_cmd"]
+    );
+    // All the discrete state is the sources': one held value each for arw, rrw and pickoff, one
+    // per Gauss–Markov state of the two banks.
+    assert_eq!(d.discrete_states(), 3 + bank_states);
+    // A quiet sensor is added alone.
+    let mut b = DiagramBuilder::new();
+    let quiet = LevelVial::new(LevelVialParams::default()).unwrap();
+    let (_, dist) = add_noisy(&mut b, "vial", quiet);
+    assert!(dist.is_empty());
+    assert_eq!(b.block_names(), ["vial"]);
+}
+
 #[test]
 fn noise_depends_on_seed_and_block_name_only() {
     let p = RateIntegratingGyroParams {
@@ -104,14 +145,12 @@ fn noise_depends_on_seed_and_block_name_only() {
     };
     let build = |names: [&str; 2]| {
         let mut b = DiagramBuilder::new();
-        let mut ids = vec![];
         for n in names {
-            let id = b.add(n, RateIntegratingGyro::new(p.clone()).unwrap());
+            let (id, _) = add_noisy(&mut b, n, RateIntegratingGyro::new(p.clone()).unwrap());
             b.export_input(&format!("{n}/w"), id, "case_rate");
             b.export_input(&format!("{n}/f"), id, "specific_force");
             b.export_input(&format!("{n}/c"), id, "torque_cmd");
             b.export_output(n, id, "sensed_rate");
-            ids.push(id);
         }
         b.build().unwrap()
     };
@@ -138,6 +177,54 @@ fn noise_depends_on_seed_and_block_name_only() {
     );
     assert!(a1.iter().zip(&b1).any(|(x, y)| x != y));
     assert!(a1.iter().zip(&run(&d1, 6, "gyro_a")).any(|(x, y)| x != y));
+}
+
+#[test]
+fn same_seed_is_bit_identical_and_streams_are_independent() {
+    let gyro = RateIntegratingGyro::new(noisy_gyro()).unwrap();
+    let mut b = DiagramBuilder::new();
+    let (id, _) = add_noisy(&mut b, "gyro", gyro);
+    for port in ["case_rate", "specific_force", "torque_cmd"] {
+        b.export_input(port, id, port);
+    }
+    for port in ["float_angle", "indicated_rate", "sensed_rate"] {
+        b.export_output(port, id, port);
+    }
+    let d = b.build().unwrap();
+    let run = |seed: u64| {
+        let mut sim = Simulator::new(&d, opts(1e-3, Integrator::Rk4, seed)).unwrap();
+        let mut out = vec![];
+        let mut obs = |_: f64, _: u64, v: &SignalView| {
+            for k in 0..v.len() {
+                out.push(v.output(k)[0]);
+            }
+        };
+        sim.run_steps(2000, &mut obs).unwrap();
+        out
+    };
+    let (a, b, c) = (run(7), run(7), run(8));
+    assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()));
+    assert!(a.iter().zip(&c).any(|(x, y)| x != y));
+    // Each term draws from its own stream: two sources of the same process under different
+    // names give different, uncorrelated sequences.
+    let white = padsim_dynamics::blocks::HeldWhiteNoise::new(1.0, "1").unwrap();
+    let mut b = DiagramBuilder::new();
+    for name in ["gyro/arw", "gyro/pickoff"] {
+        let id = b.add(name, white.clone());
+        b.export_output(name, id, "y");
+    }
+    let d = b.build().unwrap();
+    let n = 20_000u64;
+    let mut rec = padsim_dynamics::Recorder::new(&d, &["gyro/arw", "gyro/pickoff"], 1).unwrap();
+    Simulator::new(&d, opts(1e-3, Integrator::Rk4, 7))
+        .unwrap()
+        .run_steps(n, &mut rec)
+        .unwrap();
+    let (x, y) = (rec.column(0), rec.column(1));
+    let dot = |u: &[f64], v: &[f64]| u.iter().zip(v).map(|(p, q)| p * q).sum::<f64>();
+    let r = dot(&x, &y) / (dot(&x, &x) * dot(&y, &y)).sqrt();
+    // The sample correlation of independent white sequences has σ = 1/√n.
+    assert!(r.abs() < 4.0 / (n as f64).sqrt(), "correlation {r}");
 }
 
 #[test]
@@ -211,20 +298,6 @@ fn restrained_pendulum_time_domain_point_matches_eq43() {
     );
 }
 
-/// One-sided PSD of a sum of independent discrete AR(1) sequences (the held Gauss–Markov states
-/// sampled every `h`): `2h·σ²(1−φ²)/(1 − 2φ cos 2πfh + φ²)`.
-fn ar1_bank_psd(bank: &GaussMarkovBank, h: f64, f: f64) -> f64 {
-    bank.times_s
-        .iter()
-        .zip(&bank.sigmas)
-        .map(|(&t, &s)| {
-            let phi = (-h / t).exp();
-            2.0 * h * s * s * (1.0 - phi * phi)
-                / (1.0 - 2.0 * phi * (2.0 * std::f64::consts::PI * f * h).cos() + phi * phi)
-        })
-        .sum()
-}
-
 #[test]
 fn drift_table_psd_is_realised() {
     // A Figure-12-like table ((deg/hr)²/Hz): falling as f⁻² then f⁻¹.
@@ -240,6 +313,9 @@ fn drift_table_psd_is_realised() {
     };
     let gyro = RateIntegratingGyro::new(p).unwrap();
     let bank = gyro.drift_table_bank().clone();
+    let terms = gyro.noise_terms();
+    assert_eq!(terms.len(), 1);
+    let process = terms[0].process.clone();
     // (1) The realisation's continuous PSD follows the table (fit tolerance of psdfit: 30 %, and
     // within 10 % away from the kink at 0.1 Hz).
     let table_at = |f: f64| {
@@ -316,7 +392,10 @@ fn drift_table_psd_is_realised() {
         let model: f64 = expected.iter().sum::<f64>() / 3.0;
         let sigma = expected.iter().map(|e| e * e).sum::<f64>().sqrt()
             / (expected.iter().sum::<f64>() * (k_seg as f64).sqrt());
-        let centre = ar1_bank_psd(&bank, h, b0 as f64 / (seg as f64 * h));
+        // The sampled sequence's PSD: the held process's exact PSD without the hold's sinc².
+        let fc = b0 as f64 / (seg as f64 * h);
+        let x = std::f64::consts::PI * fc * h;
+        let centre = process.psd(fc, h) / (x.sin() / x).powi(2);
         eprintln!("f {f}: window-smoothed / AR(1) PSD {:.3}", model / centre);
         let r = est / model;
         eprintln!("f {f}: simulated/model PSD {r:.3} (σ {sigma:.3})");
@@ -384,7 +463,7 @@ fn coning_through_the_simulator_matches_eq22() {
     let w = 2.0 * std::f64::consts::PI * f_hz;
     let mut b = DiagramBuilder::new();
     let drv = b.add("drive", ConingDriver { v, w });
-    let g = b.add("gyro", RateIntegratingGyro::new(p).unwrap());
+    let (g, _) = add_noisy(&mut b, "gyro", RateIntegratingGyro::new(p).unwrap());
     b.connect(drv, "rate", g, "case_rate");
     b.export_input("f", g, "specific_force");
     b.export_input("cmd", g, "torque_cmd");
@@ -465,7 +544,7 @@ fn gravity_pendulum_time_domain_points_match_eq38() {
             Sine::new(amp * w, f_hz, std::f64::consts::FRAC_PI_2).unwrap(),
         );
         let acc = b.add("acc", Constant::new(0.0).unwrap());
-        let pend = b.add("pend", GravityPendulum::new(p.clone()).unwrap());
+        let (pend, _) = add_noisy(&mut b, "pend", GravityPendulum::new(p.clone()).unwrap());
         b.connect(tilt, "y", pend, "tilt");
         b.connect(rate, "y", pend, "tilt_rate");
         b.connect(acc, "y", pend, "accel");

@@ -1,31 +1,39 @@
-//! padsim-testbench: the instrument under test on a platform, the test procedure that reduces
+//! padsim-testbench: the instrument under test on a platform, the test procedures that reduce
 //! its output, streaming metrics, and the frequency-domain prediction of the same diagram.
 //!
 //! Main types and functions:
-//! - [`RunSpec`] (design, [`SiteSpec`], [`GyroUnderTest`], [`Procedure`], [`RunSettings`]):
-//!   plain serde structs with documented defaults; unknown keys are errors.
-//! - [`run`]`(&RunSpec) -> Result<`[`RunReport`]`, `[`TestbenchError`]`>`: the library entry
-//!   point. It builds the design's diagram (`padsim_platforms`), adds the gyro under test and
-//!   the drift-test filter ([`instrument::add_gyro_drift_test`]), runs it on the site's
-//!   synthesised ground with a streaming [`MomentsObserver`], and puts every [`Metric`]
-//!   (`simulated`, `std_error`, `predicted`) beside the frequency-domain prediction
-//!   ([`predict()`], [`DesignPrediction`]) of the same diagram, linearised with its ground as
-//!   exported inputs.
-//! - [`predict`](mod@predict): error spectra of a linear diagram driven by independent ground
-//!   channels, what a finite run can show of them, and the standard error of a run's rms.
+//! - [`RunSpec`] — the scenario schema: `[run]` ([`RunSettings`]), `[site]` ([`SiteSpec`]),
+//!   `[platform]` (a `padsim_platforms::Design`), `[[compare]]`, `[instrument]`
+//!   ([`Instrument`]), `[[procedure]]` ([`Procedure`]), `[log]` ([`LogSpec`]): plain serde
+//!   structs with documented defaults; unknown keys are errors. [`RunSpec::validate`] checks
+//!   every value, [`check_before_run`] what needs the diagram (step stability and accuracy).
+//! - [`instrument`]: the instruments under test (one registry, [`Instrument`]; a gyro and an
+//!   accelerometer, each mounted at an input-axis azimuth and elevation, exporting its indicated
+//!   error).
+//! - [`procedure`]: the test procedures (one registry, [`Procedure`]); each metric is an
+//!   [`Estimator`] with its streaming reduction and its spectral weighting, so `predicted` is
+//!   the same estimator on the same run.
+//! - [`run`]`(&RunSpec) -> Result<`[`RunReport`]`, `[`TestbenchError`]`>`: builds the design's
+//!   diagram (`padsim_platforms`), mounts the instrument on its top stage, runs it on the site's
+//!   synthesised ground with every disturbance's seeded stream, feeds every estimator, and puts
+//!   every [`Metric`] (`simulated`, `std_error`, `predicted`) beside the frequency-domain
+//!   prediction ([`predict()`], [`DesignPrediction`]) of the same diagram, linearised with its
+//!   ground and disturbances as exported inputs.
+//! - [`predict`](mod@predict): error spectra of a linear diagram driven by independent sources,
+//!   what a finite, sampled run can show of them, and the standard error of a run's rms.
 //!
 //! ```
 //! use padsim_testbench::{RunSpec, run};
 //! use padsim_platforms::Design;
 //!
-//! // Ten minutes on the bare floor of the reference site (a short run: large std_error).
-//! let mut spec = RunSpec { design: Design::by_name("bare-floor")?, ..Default::default() };
-//! spec.settings.duration_s = 700.0;
-//! spec.settings.warmup_s = 100.0;
-//! spec.settings.ground_rate_hz = 20.0;
-//! spec.settings.step_s = 0.02;
+//! // Twenty minutes on the bare floor of the reference site (a short run: large std_error).
+//! let mut spec = RunSpec { platform: Design::named("bare-floor")?, ..Default::default() };
+//! spec.run.duration_s = 1200.0;
+//! spec.run.warmup_s = 100.0;
+//! spec.run.ground_rate_hz = 50.0;
+//! spec.run.step_s = 0.01;
 //! let report = run(&spec)?;
-//! let m = report.metric("indicated_error_rms").unwrap();
+//! let m = report.metric("gyro-drift-filter/tau_10s").unwrap();
 //! assert_eq!(m.unit, "millideg/hr");
 //! assert!(m.simulated > 0.0 && m.std_error > 0.0 && m.predicted.is_some());
 //! # Ok::<(), Box<dyn std::error::Error>>(())
@@ -33,19 +41,26 @@
 
 pub mod instrument;
 pub mod predict;
+pub mod procedure;
 pub mod report;
 mod run;
 pub mod spec;
 pub mod stats;
 
-pub use instrument::{CaseAxes, DriftFilter, GyroUnderTest, add_gyro_drift_test, quiet_gyro};
+pub use instrument::{
+    AccelUnderTest, CaseAxes, GyroUnderTest, INDICATED_ERROR_OUTPUT, INSTRUMENT_INPUT_OUTPUT,
+    Instrument, InstrumentDef, MILLIDEG_PER_HR_RAD_S, quiet_gyro,
+};
+pub use procedure::{Estimator, Procedure, ProcedureDef, RunGeometry, Signal};
 pub use report::{BandRow, BandTable, Metric, Prediction, RunMetadata, RunReport};
 pub use run::{
-    DesignPrediction, MILLIDEG_PER_HR_RAD_S, PROGRESS_INTERVAL_STEPS, band_table, build_diagram,
+    DesignPrediction, PROGRESS_INTERVAL_STEPS, Source, band_table, build_diagram, check_before_run,
     is_linear, predict, run, run_with_progress,
 };
-pub use spec::{DriftFilterParams, Procedure, RunSettings, RunSpec, SiteSpec};
-pub use stats::{MomentsObserver, RunningMoments};
+pub use spec::{
+    ChannelOverride, ChannelOverrides, IntegratorName, LogSpec, RunSettings, RunSpec, SiteSpec,
+};
+pub use stats::{BatchedMoments, RunningMoments};
 
 use thiserror::Error;
 

@@ -134,28 +134,33 @@ pub fn run_variance_std_error_split(
     const N: usize = 2000;
     let h = t / N as f64;
     let two_pi = 2.0 * PI;
+    // The formula is unchanged when a constant is added to R (a random offset does not move
+    // the deviations about the run mean), so R(0) is subtracted: R̃(τ) = ∫S(cos 2πfτ − 1)df,
+    // Q̃(a) = ∫₀^a R̃, which stay finite and well conditioned for spectra that diverge at f → 0
+    // (a random walk's 1/f²).
     let r_at = |tau: f64| {
         lo.iter()
-            .map(|&(f, ws)| ws * (two_pi * f * tau).cos())
+            .map(|&(f, ws)| -2.0 * ws * (PI * f * tau).sin().powi(2))
             .sum::<f64>()
     };
     let q_at = |a: f64| {
         lo.iter()
-            .map(|&(f, ws)| ws * (two_pi * f * a).sin() / (two_pi * f))
+            .map(|&(f, ws)| {
+                // sin(2πfa)/(2πf) − a = −a(1 − sinc(2πfa))
+                let x = two_pi * f * a;
+                let one_minus_sinc = if x.abs() < 1e-3 {
+                    x * x / 6.0 - x.powi(4) / 120.0
+                } else {
+                    1.0 - x.sin() / x
+                };
+                -ws * a * one_minus_sinc
+            })
             .sum::<f64>()
     };
+    // ∫₀ᵀ Q̃ = ∫S((1 − cos 2πfT)/(2πf)² − T²/2)df = −(T²/2)∫S(1 − sinc²(πfT))df
     let int_q: f64 = lo
         .iter()
-        .map(|&(f, ws)| {
-            let x = PI * f * t;
-            // (1 − cos 2πfT)/(2πf)² = 2 sin²(πfT)/(2πf)², with its limit T²/2 at f → 0
-            let s = if x.abs() < 1e-8 {
-                t * t / 2.0
-            } else {
-                2.0 * (x.sin() / (two_pi * f)).powi(2)
-            };
-            ws * s
-        })
+        .map(|&(f, ws)| -0.5 * t * t * ws * finite_run_weight(f, t))
         .sum();
     let rbar = 2.0 * int_q / (t * t);
     let q: Vec<f64> = (0..=N).map(|k| q_at(k as f64 * h)).collect();
@@ -174,6 +179,138 @@ pub fn run_variance_std_error_split(
     });
     let var_lo = (2.0 / (t * t)) * (a - 2.0 * t * b + t * t * rbar * rbar);
     (var_lo.max(0.0) + var_hi).sqrt()
+}
+
+/// The spectra a run sees of each signal its diagram exports (in
+/// [`crate::procedure::Signal::ALL`] order), on one grid: what estimators predict from.
+#[derive(Clone, Debug)]
+pub struct RunSpectra<'a> {
+    /// The grid.
+    pub grid: &'a SpectralGrid,
+    /// Per signal, the seen PSD at the grid nodes (SI²/Hz); `None` if not exported.
+    pub seen: Vec<Option<Vec<f64>>>,
+}
+
+impl RunSpectra<'_> {
+    /// The seen spectrum of `signal`, if the diagram exports it.
+    pub fn seen(&self, signal: crate::procedure::Signal) -> Option<SeenSpectrum<'_>> {
+        self.seen[signal.index()].as_ref().map(|psd| SeenSpectrum {
+            f_hz: &self.grid.f_hz,
+            weight: &self.grid.weight,
+            psd,
+        })
+    }
+}
+
+/// The variance `∫₀^∞ psd(f) df` of a noise process realised at step `step_s` (infinite for a
+/// random walk).
+pub fn process_variance(process: &dyn padsim_dynamics::NoiseProcess, step_s: f64) -> f64 {
+    let mut breaks: Vec<f64> = (-9..=8).map(|k| 10f64.powi(k)).collect();
+    breaks.extend((1..=200).map(|k| 0.5 * k as f64 / step_s));
+    let grid = SpectralGrid::new(1e-9, 1e4 / step_s, &breaks);
+    grid.f_hz
+        .iter()
+        .zip(&grid.weight)
+        .map(|(&f, &w)| w * process.psd(f, step_s))
+        .sum()
+}
+
+/// The spectrum a run sees of one signal, at the nodes of a [`SpectralGrid`] (one-sided, SI²/Hz):
+/// what the estimators weight.
+#[derive(Clone, Copy, Debug)]
+pub struct SeenSpectrum<'a> {
+    /// Node frequencies (Hz).
+    pub f_hz: &'a [f64],
+    /// Quadrature weights.
+    pub weight: &'a [f64],
+    /// The PSD at the nodes (SI²/Hz).
+    pub psd: &'a [f64],
+}
+
+impl SeenSpectrum<'_> {
+    /// `∫ S(f) g(f) df`.
+    pub fn integrate(&self, g: impl Fn(f64) -> f64) -> f64 {
+        self.f_hz
+            .iter()
+            .zip(self.weight)
+            .zip(self.psd)
+            .map(|((&f, &w), &s)| if s == 0.0 { 0.0 } else { w * s * g(f) })
+            .sum()
+    }
+
+    /// `S(f)·g(f)` at the nodes.
+    pub fn weighted(&self, g: impl Fn(f64) -> f64) -> Vec<f64> {
+        self.f_hz
+            .iter()
+            .zip(self.psd)
+            .map(|(&f, &s)| if s == 0.0 { 0.0 } else { s * g(f) })
+            .collect()
+    }
+
+    /// What a run of `measured_s` seconds, sampled every `interval_s`, shows of the rms about
+    /// its mean of the signal weighted by `g`: `(√E[V̂], its standard error)` with
+    /// `E[V̂] = ∫ S g (1 − sinc²(πfT)) df` and the standard error from the spectrum folded to
+    /// the sampling's Nyquist frequency ([`fold_to_baseband`], [`run_variance_std_error_split`]).
+    pub fn rms_about_mean(
+        &self,
+        g: impl Fn(f64) -> f64,
+        measured_s: f64,
+        interval_s: f64,
+    ) -> (f64, f64) {
+        let v = self.weighted(g);
+        let var: f64 = self
+            .f_hz
+            .iter()
+            .zip(self.weight)
+            .zip(&v)
+            .map(|((&f, &w), &x)| w * x * finite_run_weight(f, measured_s))
+            .sum();
+        let (ff, ww, pp) = fold_to_baseband(self.f_hz, self.weight, &v, interval_s);
+        let var_se = run_variance_std_error_split(&ff, &ww, &pp, measured_s);
+        let rms = var.max(0.0).sqrt();
+        (rms, if rms > 0.0 { var_se / (2.0 * rms) } else { 0.0 })
+    }
+}
+
+/// A spectrum on quadrature nodes folded into `[0, 1/(2Δ)]`, for a signal sampled every
+/// `interval_s = Δ`: each node above the Nyquist frequency adds its mass `w·S` to the base-band
+/// node nearest its alias. Returns the base-band nodes `(f, w, P)`. (The statistics of a sampled
+/// record depend on the folded spectrum only.)
+pub fn fold_to_baseband(
+    f_hz: &[f64],
+    weight: &[f64],
+    psd: &[f64],
+    interval_s: f64,
+) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let rate = 1.0 / interval_s;
+    let nyq = 0.5 * rate;
+    let base: Vec<usize> = (0..f_hz.len()).filter(|&i| f_hz[i] <= nyq).collect();
+    let ff: Vec<f64> = base.iter().map(|&i| f_hz[i]).collect();
+    let ww: Vec<f64> = base.iter().map(|&i| weight[i]).collect();
+    let mut mass: Vec<f64> = base.iter().map(|&i| weight[i] * psd[i]).collect();
+    if !ff.is_empty() {
+        for i in 0..f_hz.len() {
+            if f_hz[i] <= nyq || psd[i] == 0.0 {
+                continue;
+            }
+            let fa = fold_frequency(f_hz[i], rate);
+            let k = match ff.binary_search_by(|x| x.partial_cmp(&fa).expect("finite")) {
+                Ok(k) => k,
+                Err(0) => 0,
+                Err(k) if k >= ff.len() => ff.len() - 1,
+                Err(k) => {
+                    if fa - ff[k - 1] < ff[k] - fa {
+                        k - 1
+                    } else {
+                        k
+                    }
+                }
+            };
+            mass[k] += weight[i] * psd[i];
+        }
+    }
+    let pp = mass.iter().zip(&ww).map(|(m, w)| m / w).collect();
+    (ff, ww, pp)
 }
 
 /// Standard error of the mean of a record of length `duration_s`: `√∫₀^{f_max} S sinc²(πfT) df`.
@@ -352,6 +489,50 @@ impl ErrorSpectrum {
         let h = self.response(f_hz);
         DMatrix::from_fn(self.outputs.len(), self.channels.len(), |o, ch| {
             self.channel_transfer(&h, o, ch, f_hz).norm_sqr()
+        })
+    }
+
+    /// The ZOH map `(Φ, Γ)` of the model's state over a step `h` (for [`ErrorSpectrum::held_gains`]).
+    pub fn zoh(&self, step_s: f64) -> (DMatrix<f64>, DMatrix<f64>) {
+        padsim_dynamics::zoh_discretize(&self.a, &self.b, step_s)
+    }
+
+    /// Power gains from a channel's input, held over each step `h`, to every output sampled at
+    /// step ends: `|C(zI − Φ)⁻¹Γ + z⁻¹D|²` at `z = e^{j2πfh}` (`zoh` from
+    /// [`ErrorSpectrum::zoh`]). A held input is cyclostationary, and what the step-end samples see
+    /// of it is this discrete transfer applied to the held sequence's spectrum — not the
+    /// continuous `|H|²` applied to the held signal's phase-averaged PSD (the two differ where a
+    /// direct path and the loop's response to it cancel, as the gyro's pickoff does). Only the
+    /// channels' value columns are used (held inputs have no rate column).
+    pub fn held_gains(
+        &self,
+        zoh: &(DMatrix<f64>, DMatrix<f64>),
+        f_hz: f64,
+        step_s: f64,
+    ) -> DMatrix<f64> {
+        let (phi, gamma) = zoh;
+        let n = phi.nrows();
+        let w = 2.0 * PI * f_hz * step_s;
+        let z = Complex::new(w.cos(), w.sin());
+        let zinv = z.conj();
+        let dz = self.d.map(|v| Complex::new(v, 0.0) * zinv);
+        let h = if n == 0 {
+            dz
+        } else {
+            let m = DMatrix::from_fn(n, n, |i, j| {
+                let a = Complex::new(-phi[(i, j)], 0.0);
+                if i == j { a + z } else { a }
+            });
+            let gc = gamma.map(|v| Complex::new(v, 0.0));
+            match m.lu().solve(&gc) {
+                Some(x) => self.c.map(|v| Complex::new(v, 0.0)) * x + dz,
+                None => {
+                    DMatrix::from_element(dz.nrows(), dz.ncols(), Complex::new(f64::INFINITY, 0.0))
+                }
+            }
+        };
+        DMatrix::from_fn(self.outputs.len(), self.channels.len(), |o, ch| {
+            h[(o, self.channels[ch].0.value)].norm_sqr()
         })
     }
 

@@ -87,6 +87,8 @@ pub struct BandTable {
 pub struct RunMetadata {
     /// padsim version (the testbench crate's version).
     pub padsim_version: String,
+    /// The git revision padsim was built from, when known.
+    pub git_revision: Option<String>,
     /// Design name (kebab-case).
     pub design: String,
     /// Site name.
@@ -109,6 +111,10 @@ pub struct RunMetadata {
     pub steps: u64,
     /// Samples that entered the statistics.
     pub samples: u64,
+    /// Whether the diagram is linear (every metric then has a prediction).
+    pub linear: bool,
+    /// The run's sources: the ground channels, then every disturbance.
+    pub sources: Vec<String>,
     /// The run spec with every default written out.
     pub spec: serde_json::Value,
 }

@@ -1,70 +1,32 @@
-//! The library entry point: [`run`] a [`RunSpec`] into a [`RunReport`], and the
-//! frequency-domain [`predict`]ion of the same diagram.
+//! The library entry point: [`run`] a [`RunSpec`] into a [`RunReport`], the frequency-domain
+//! [`predict`]ion of the same diagram, and the checks before a run ([`check_before_run`]).
 
-use padsim_dynamics::{Integrator, NoObserver, SimOptions, linearize};
-use padsim_ground::{Channel, GroundSynth, Site};
-use padsim_platforms::frame::{ARCSEC_RAD, DEG_PER_HR_RAD_S};
-use padsim_platforms::{
-    ATTITUDE_OUTPUT, GROUND_ACCEL_INPUT, GROUND_ATTITUDE_INPUT, GROUND_BLOCK, GROUND_RATE_INPUT,
-    GroundEntry, GroundStream, PlatformDiagram, blocks::catmull_rom_spectrum,
+use std::sync::Arc;
+
+use padsim_dynamics::{
+    Complex, Integrator, NoiseProcess, Observer, SignalView, SimOptions, linearize, poles,
 };
+use padsim_ground::{Channel, GroundSynth, Site};
+use padsim_platforms::{
+    GROUND_ACCEL_INPUT, GROUND_ATTITUDE_INPUT, GROUND_BLOCK, GROUND_RATE_INPUT, GroundEntry,
+    GroundStream, PlatformDiagram, blocks::catmull_rom_spectrum,
+};
+use padsim_spectra::{Psd, SignalUnit};
 
 use crate::TestbenchError;
-use crate::instrument::{add_gyro_drift_test, names};
 use crate::predict::{
-    ChannelInputs, ChannelPsd, ErrorSpectrum, SpectralGrid, TABLE_I_BAND_EDGES_HZ,
-    finite_run_weight, fold_frequency, run_variance_std_error_split, sinc2,
+    ChannelInputs, ChannelPsd, ErrorSpectrum, RunSpectra, SpectralGrid, TABLE_I_BAND_EDGES_HZ,
+    fold_frequency, sinc2,
 };
+use crate::procedure::{Estimator, RunGeometry, Signal};
 use crate::report::{BandRow, BandTable, Metric, Prediction, RunMetadata, RunReport};
-use crate::spec::RunSpec;
-use crate::stats::MomentsObserver;
-
-/// One millidegree per hour (rad/s).
-pub const MILLIDEG_PER_HR_RAD_S: f64 = 1e-3 * DEG_PER_HR_RAD_S;
+use crate::spec::{RunSpec, bad};
 
 /// Images of the ground stream (multiples of its rate) included in what a run sees.
 const IMAGES: usize = 6;
 
-/// A signal the testbench reports: exported output and element, metric name, unit and the
-/// number of SI units per reported unit.
-#[derive(Clone, Copy, Debug)]
-struct Reported {
-    output: &'static str,
-    element: usize,
-    metric: &'static str,
-    signal: &'static str,
-    unit: &'static str,
-    si_per_unit: f64,
-}
-
-const REPORTED: [Reported; 3] = [
-    Reported {
-        output: names::INDICATED_ERROR,
-        element: 0,
-        metric: "indicated_error_rms",
-        signal: "indicated_error",
-        unit: "millideg/hr",
-        si_per_unit: MILLIDEG_PER_HR_RAD_S,
-    },
-    Reported {
-        output: ATTITUDE_OUTPUT,
-        element: 0,
-        metric: "platform_tilt_x_rms",
-        signal: "platform_tilt_x",
-        unit: "arcsec",
-        si_per_unit: ARCSEC_RAD,
-    },
-    Reported {
-        output: ATTITUDE_OUTPUT,
-        element: 1,
-        metric: "platform_tilt_y_rms",
-        signal: "platform_tilt_y",
-        unit: "arcsec",
-        si_per_unit: ARCSEC_RAD,
-    },
-];
-
-/// Build the spec's diagram (design + instrument) with its ground entering as `entry`.
+/// Build the spec's diagram (its platform design + the instrument) with its ground and
+/// disturbances entering as `entry`.
 ///
 /// # Errors
 /// Bad parameters; a diagram that does not build.
@@ -72,115 +34,116 @@ pub fn build_diagram(
     spec: &RunSpec,
     entry: GroundEntry,
 ) -> Result<PlatformDiagram, TestbenchError> {
-    let mut pb = spec.design.build(entry)?;
-    add_gyro_drift_test(
-        &mut pb,
-        &spec.instrument,
-        spec.site.latitude_deg.to_radians(),
-        spec.filter_time_constant_s(),
-    )?;
+    let mut pb = spec.platform.build(entry)?;
+    spec.instrument
+        .def()
+        .add(&mut pb, spec.site.latitude_deg.to_radians())?;
     Ok(pb.build()?)
 }
 
-fn offset_of(
-    names: &[&str],
-    size: impl Fn(&str) -> Option<usize>,
-    name: &str,
-) -> Result<usize, TestbenchError> {
+/// Offset of exported signal `name` in the stacked vector of `names` (sizes from `size`).
+fn offset_of(names: &[&str], size: impl Fn(&str) -> Option<usize>, name: &str) -> Option<usize> {
     let mut off = 0;
     for n in names {
         if *n == name {
-            return Ok(off);
+            return Some(off);
         }
         off += size(n).unwrap_or(0);
     }
-    Err(TestbenchError::InvalidParameter {
-        param: format!("diagram signal `{name}`"),
-        reason: format!(
-            "not exported by the diagram (exported: {})",
-            names.join(", ")
-        ),
-    })
+    None
 }
 
-/// The frequency-domain view of a spec's diagram: for each reported signal, its spectrum on a
-/// [`SpectralGrid`] — the full spectrum of the site's models, and what a time-domain run sees
-/// (the synthesis's target spectrum, `ChannelSynth::target_psd`, folded, through the ground
-/// block's Catmull–Rom interpolation, images included). The target stands for the synthesis's
-/// exact `realised_psd` (within 0.08 dB of it; on the reference site at 100 Hz the two give
-/// indicated-error rms 0.04 % apart, a tenth of a day's standard error) at a fraction of the
-/// cost.
+/// A source of the run's error: a ground channel or a disturbance.
+#[derive(Clone, Debug)]
+pub struct Source {
+    /// Name: `ground/<channel>` or the disturbance's (`gyro/arw`, …).
+    pub name: String,
+    /// Whether it is a ground channel.
+    pub ground: bool,
+}
+
+/// A [`NoiseProcess`] as a `spectra` PSD model in SI (its realised PSD at the run's step).
+#[derive(Debug)]
+struct ProcessPsd {
+    process: Arc<dyn NoiseProcess>,
+    step_s: f64,
+    name: String,
+}
+
+impl Psd for ProcessPsd {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn unit(&self) -> SignalUnit {
+        let u = self.process.unit();
+        SignalUnit::new(u, u, 1.0)
+    }
+    fn value(&self, f_hz: f64) -> f64 {
+        self.process.psd(f_hz, self.step_s)
+    }
+}
+
+/// The frequency-domain view of a spec's diagram: the spectrum of each [`Signal`] the diagram
+/// exports, from each source, on a [`SpectralGrid`] — the full spectrum of the site's models,
+/// and what a time-domain run sees (the synthesis's target spectrum, `ChannelSynth::target_psd`,
+/// folded, through the ground block's Catmull–Rom interpolation, images included). The
+/// disturbances are held over each step, so both their spectra are what the step-end samples
+/// see: the held sequence's PSD through the diagram's ZOH map, on `[0, 1/(2h)]`
+/// (`ErrorSpectrum::held_gains`). The target
+/// stands for the synthesis's exact `realised_psd` (within 0.08 dB of it; on the reference site
+/// at 100 Hz the two give indicated-error rms 0.04 % apart, a tenth of a day's standard error)
+/// at a fraction of the cost.
 #[derive(Clone, Debug)]
 pub struct DesignPrediction {
     /// The grid.
     pub grid: SpectralGrid,
-    /// Reported signal names, in order.
-    pub signals: Vec<String>,
-    /// Units of the reported signals, in order.
-    pub units: Vec<String>,
-    /// Full spectrum of each signal at the grid nodes (reported unit²/Hz).
-    pub full: Vec<Vec<f64>>,
-    /// Spectrum a run sees at the grid nodes (reported unit²/Hz).
-    pub seen: Vec<Vec<f64>>,
+    /// The sources, ground channels first.
+    pub sources: Vec<Source>,
+    /// For each [`Signal`] (in [`Signal::ALL`] order) the diagram exports: per source, the full
+    /// spectrum at the grid nodes (SI²/Hz).
+    pub full: Vec<Option<Vec<Vec<f64>>>>,
+    /// The same for the spectrum a run sees.
+    pub seen: Vec<Option<Vec<Vec<f64>>>>,
     /// The ground stream's rate (Hz).
     pub ground_rate_hz: f64,
 }
 
 impl DesignPrediction {
-    /// Index of signal `name`.
-    pub fn index(&self, name: &str) -> Option<usize> {
-        self.signals.iter().position(|s| s == name)
+    /// The spectrum a run sees of `signal`, summed over sources (SI²/Hz at the grid nodes).
+    pub fn seen_total(&self, signal: Signal) -> Option<Vec<f64>> {
+        self.seen[signal.index()].as_ref().map(|by| sum_sources(by))
     }
 
-    /// Full-spectrum mean square of signal `k` in `[f1, f2]` (grid breakpoints; the Table I
-    /// band edges are).
-    pub fn band_mean_square(&self, k: usize, f1_hz: f64, f2_hz: f64) -> f64 {
-        self.grid.integrate(&self.full[k], f1_hz, f2_hz)
-    }
-
-    /// Full-spectrum mean square of signal `k`.
-    pub fn mean_square(&self, k: usize) -> f64 {
-        self.grid.integrate_all(&self.full[k])
-    }
-
-    /// What a run of `measured_s` seconds shows of signal `k`: `(expected rms about the run
-    /// mean, its standard error)` (see [`mod@crate::predict`]).
-    pub fn run_rms(&self, k: usize, measured_s: f64) -> (f64, f64) {
-        let v: Vec<f64> = self
-            .grid
-            .f_hz
-            .iter()
-            .zip(&self.seen[k])
-            .map(|(f, s)| s * finite_run_weight(*f, measured_s))
-            .collect();
-        let var = self.grid.integrate_all(&v);
-        let var_se = run_variance_std_error_split(
-            &self.grid.f_hz,
-            &self.grid.weight,
-            &self.seen[k],
-            measured_s,
-        );
-        let rms = var.sqrt();
-        (rms, if rms > 0.0 { var_se / (2.0 * rms) } else { 0.0 })
-    }
-
-    /// Full-spectrum mean square slower than a run of `measured_s` can show:
-    /// `∫ S sinc²(πfT) df`.
-    pub fn slower_than_run(&self, k: usize, measured_s: f64) -> f64 {
-        let v: Vec<f64> = self
-            .grid
-            .f_hz
-            .iter()
-            .zip(&self.full[k])
-            .map(|(f, s)| s * sinc2(std::f64::consts::PI * f * measured_s))
-            .collect();
-        self.grid.integrate_all(&v)
+    /// The full spectrum of `signal` from the ground channels only (SI²/Hz at the nodes): what
+    /// the note's tables describe.
+    pub fn ground_full(&self, signal: Signal) -> Option<Vec<f64>> {
+        self.full[signal.index()].as_ref().map(|by| {
+            let ground: Vec<Vec<f64>> = by
+                .iter()
+                .zip(&self.sources)
+                .filter(|(_, s)| s.ground)
+                .map(|(v, _)| v.clone())
+                .collect();
+            sum_sources(&ground)
+        })
     }
 }
 
-/// Linearise the spec's diagram (ground as exported inputs) and evaluate the reported signals'
-/// spectra for the site's models and for the synthesis `synth` (whose rate and target spectra
-/// define what a run sees).
+fn sum_sources(by: &[Vec<f64>]) -> Vec<f64> {
+    let n = by.first().map_or(0, Vec::len);
+    let mut t = vec![0.0; n];
+    for v in by {
+        for (a, b) in t.iter_mut().zip(v) {
+            *a += b;
+        }
+    }
+    t
+}
+
+/// Linearise the spec's diagram (ground and disturbances as exported inputs) and evaluate the
+/// spectrum of every exported [`Signal`] from every source, for the site's models and for the
+/// synthesis `synth` (whose rate and target spectra define what a run sees), on a grid with
+/// `breakpoints` added (the estimators' oscillations).
 ///
 /// # Errors
 /// Bad parameters; linearisation failures.
@@ -188,18 +151,21 @@ pub fn predict(
     spec: &RunSpec,
     site: &Site,
     synth: &GroundSynth,
+    breakpoints: &[f64],
 ) -> Result<DesignPrediction, TestbenchError> {
     let pd = build_diagram(spec, GroundEntry::Exported)?;
     let lm = linearize(&pd.diagram, &pd.operating_point())?;
     let diagram = &pd.diagram;
     let in_names = diagram.input_names();
     let out_names = diagram.output_names();
-    let in_size = |n: &str| diagram.input_size(n);
-    let out_size = |n: &str| diagram.output_size(n);
-    let acc = offset_of(&in_names, in_size, GROUND_ACCEL_INPUT)?;
-    let att = offset_of(&in_names, in_size, GROUND_ATTITUDE_INPUT)?;
-    let rate = offset_of(&in_names, in_size, GROUND_RATE_INPUT)?;
-    let mut channels = Vec::with_capacity(6);
+    let in_off = |n: &str| offset_of(&in_names, |x| diagram.input_size(x), n);
+    let missing = |n: &str| bad(&format!("diagram input `{n}`"), "not exported".into());
+    let acc = in_off(GROUND_ACCEL_INPUT).ok_or_else(|| missing(GROUND_ACCEL_INPUT))?;
+    let att = in_off(GROUND_ATTITUDE_INPUT).ok_or_else(|| missing(GROUND_ATTITUDE_INPUT))?;
+    let rate = in_off(GROUND_RATE_INPUT).ok_or_else(|| missing(GROUND_RATE_INPUT))?;
+    let step_s = spec.run.step_s;
+    let mut channels = Vec::new();
+    let mut sources = Vec::new();
     for ch in Channel::ALL {
         let i = ch.index();
         let cs = site.channel(ch);
@@ -221,67 +187,119 @@ pub fn predict(
                 si_per_unit: cs.si_per_unit,
             },
         ));
+        sources.push(Source {
+            name: ch.stream_name(),
+            ground: true,
+        });
+    }
+    for d in &pd.disturbances {
+        let col = in_off(&d.name).ok_or_else(|| missing(&d.name))?;
+        channels.push((
+            ChannelInputs {
+                value: col,
+                rate: None,
+            },
+            ChannelPsd::new(Arc::new(ProcessPsd {
+                process: d.process.clone(),
+                step_s,
+                name: d.name.clone(),
+            })),
+        ));
+        sources.push(Source {
+            name: d.name.clone(),
+            ground: false,
+        });
     }
     let mut outputs = Vec::new();
-    for r in REPORTED {
-        outputs.push((
-            r.signal.to_string(),
-            offset_of(&out_names, out_size, r.output)? + r.element,
-        ));
+    let mut present = Vec::new();
+    for s in Signal::ALL {
+        let (name, el) = s.output();
+        if let Some(off) = offset_of(&out_names, |x| diagram.output_size(x), name) {
+            outputs.push((s.name().to_string(), off + el));
+            present.push(s);
+        }
     }
     let es = ErrorSpectrum::new(&lm, channels, &outputs);
+    let zoh = es.zoh(step_s);
+    let processes: Vec<Arc<dyn NoiseProcess>> =
+        pd.disturbances.iter().map(|d| d.process.clone()).collect();
+    let nyquist_step = 0.5 / step_s;
 
     let fs = synth.rate_hz();
     let f_seen_max = (IMAGES as f64 + 0.5) * fs;
-    let f_hi = f_seen_max.max(1e4);
-    let mut breaks: Vec<f64> = (-12..=4).map(|k| 10f64.powi(k)).collect();
+    let f_hi = f_seen_max.max(1e4).max(1e3 / step_s);
+    let mut breaks: Vec<f64> = (-12..=6).map(|k| 10f64.powi(k)).collect();
     breaks.extend((1..=2 * IMAGES + 1).map(|m| 0.5 * fs * m as f64));
+    // The held samples' sinc²(πfh) resolved up to 100/h.
+    breaks.extend((1..=200).map(|k| 0.5 * k as f64 / step_s));
+    breaks.extend_from_slice(breakpoints);
     let grid = SpectralGrid::new(1e-12, f_hi, &breaks);
     let n = grid.f_hz.len();
-    let mut full = vec![vec![0.0; n]; REPORTED.len()];
-    let mut seen = vec![vec![0.0; n]; REPORTED.len()];
+    let n_src = sources.len();
+    let mut full = vec![vec![vec![0.0; n]; n_src]; present.len()];
+    let mut seen = vec![vec![vec![0.0; n]; n_src]; present.len()];
     let seq: Vec<(f64, &padsim_ground::ChannelSynth)> = Channel::ALL
         .iter()
         .map(|&ch| (synth.si_per_unit(ch), synth.channel(ch)))
         .collect();
     for (i, &f) in grid.f_hz.iter().enumerate() {
         let g = es.gains(f);
+        // Disturbances are held over each step: what the step-end samples see of them is the
+        // held sequence through the ZOH map, on the base band (ErrorSpectrum::held_gains).
+        let gd =
+            (!processes.is_empty() && f <= nyquist_step).then(|| es.held_gains(&zoh, f, step_s));
         let fb = fold_frequency(f, fs);
         let k2 = if f <= f_seen_max {
             catmull_rom_spectrum(f / fs).powi(2)
         } else {
             0.0
         };
-        for (o, r) in REPORTED.iter().enumerate() {
-            let scale = 1.0 / (r.si_per_unit * r.si_per_unit);
-            let mut sf = 0.0;
-            let mut ss = 0.0;
-            for (ch, (si, cs)) in seq.iter().enumerate() {
-                sf += g[(o, ch)] * es.channel_psd(ch, f);
+        for o in 0..present.len() {
+            for (src, (si, cs)) in seq.iter().enumerate() {
+                let gain = g[(o, src)];
+                if gain == 0.0 {
+                    continue;
+                }
+                full[o][src][i] = gain * es.channel_psd(src, f);
                 if k2 > 0.0 {
-                    ss += g[(o, ch)] * cs.target_psd(fb) * si * si;
+                    seen[o][src][i] = k2 * gain * cs.target_psd(fb) * si * si;
                 }
             }
-            full[o][i] = sf * scale;
-            seen[o][i] = k2 * ss * scale;
+            if let Some(gd) = &gd {
+                for (k, p) in processes.iter().enumerate() {
+                    let src = seq.len() + k;
+                    let gain = gd[(o, src)];
+                    if gain == 0.0 || p.is_zero() {
+                        continue;
+                    }
+                    let v = gain * p.sequence_psd(f, step_s);
+                    full[o][src][i] = v;
+                    seen[o][src][i] = v;
+                }
+            }
         }
+    }
+    let mut full_by = vec![None; Signal::ALL.len()];
+    let mut seen_by = vec![None; Signal::ALL.len()];
+    for ((s, f), v) in present.iter().zip(full).zip(seen) {
+        full_by[s.index()] = Some(f);
+        seen_by[s.index()] = Some(v);
     }
     Ok(DesignPrediction {
         grid,
-        signals: REPORTED.iter().map(|r| r.signal.to_string()).collect(),
-        units: REPORTED.iter().map(|r| r.unit.to_string()).collect(),
-        full,
-        seen,
+        sources,
+        full: full_by,
+        seen: seen_by,
         ground_rate_hz: fs,
     })
 }
 
-/// The Table I band table of signal `k` of a prediction.
-pub fn band_table(pred: &DesignPrediction, k: usize) -> BandTable {
+/// The Table I band table of a weighted full spectrum `psd` (reported unit²/Hz at the nodes).
+pub fn band_table(grid: &SpectralGrid, signal: &str, unit: &str, psd: &[f64]) -> BandTable {
     let mut rows = Vec::new();
     let mut total = 0.0;
     for w in TABLE_I_BAND_EDGES_HZ.windows(2) {
-        let ms = pred.band_mean_square(k, w[0], w[1]); // from 0: every panel of the first band
+        let ms = grid.integrate(psd, w[0], w[1]); // from 0: every panel of the first band
         total += ms;
         rows.push(BandRow {
             f_lo_hz: w[0],
@@ -290,48 +308,109 @@ pub fn band_table(pred: &DesignPrediction, k: usize) -> BandTable {
         });
     }
     BandTable {
-        signal: pred.signals[k].clone(),
-        unit: pred.units[k].clone(),
+        signal: signal.to_string(),
+        unit: unit.to_string(),
         rows,
         total_rms: total.sqrt(),
     }
 }
 
-/// Whether the spec's diagram is linear in the sense the prediction needs: no noise source and
-/// no nonlinearity beyond the gyro's small-angle kinematics (which the linearisation captures
-/// to first order). A constant bias is allowed (the metrics are taken about the run mean).
+/// Whether the spec's diagram is linear in the sense the prediction needs: the design's and the
+/// instrument's blocks linear in their inputs (the gyro's small-angle kinematics are captured to
+/// first order). Every noise source is a disturbance the analysis sees, so noise is no obstacle.
 pub fn is_linear(spec: &RunSpec) -> bool {
-    let g = &spec.instrument.gyro;
-    let gyro_quiet = g.arw_deg_per_sqrt_hr == 0.0
-        && g.bias_instability_deg_per_hr == 0.0
-        && g.rrw_deg_per_hr_per_sqrt_hr == 0.0
-        && g.drift_psd.is_empty()
-        && g.pickoff_noise_rad_per_sqrt_hz == 0.0
-        && g.anisoelastic_deg_per_hr_per_g2 == 0.0;
-    let platform_linear = match &spec.design {
-        padsim_platforms::Design::MitLevelVial(p) => {
-            p.vial.resolution_arcsec == 0.0 && p.vial.noise_arcsec_per_sqrt_hz == 0.0
-        }
-        padsim_platforms::Design::BareFloor(_) => true,
-    };
-    gyro_quiet && platform_linear
+    spec.platform.is_linear() && spec.instrument.def().is_linear()
 }
 
-/// Run `spec`: the time-domain simulation of design + instrument on the site's synthesised
-/// ground, reduced by the procedure, beside the frequency-domain prediction of the same
-/// diagram. Deterministic: the same spec gives bit-identical metrics.
-///
-/// Metrics: `indicated_error_rms` (millideg/hr), `platform_tilt_x_rms`, `platform_tilt_y_rms`
-/// (arcsec) — each the rms about the run mean over the measured part of the run (after
-/// `warmup_s`), with its standard error and its prediction for the same run length and ground
-/// rate; when the diagram is not linear ([`is_linear`]: a noise source or a quantiser is on)
-/// `predicted` is `None` and `std_error` is the batch-means estimate of the run itself.
-/// Predictions: each signal's full-spectrum rms and the parts of it a run cannot show
-/// (slower than the run, above the ground's Nyquist frequency). Bands: Table I bands of the
-/// indicated error and of the tilt about north (full spectrum).
+/// `|ln R(z) − z| / |z|`: the relative error of a mode's discrete pole when the integrator's
+/// amplification over one step is `R(z)`, `z = λh`.
+fn pole_error(method: Integrator, z: Complex<f64>) -> f64 {
+    let one = Complex::new(1.0, 0.0);
+    let r = match method {
+        Integrator::Euler => one + z,
+        _ => padsim_dynamics::analysis::rk4_stability_function(z),
+    };
+    if r.norm() == 0.0 || !r.norm().is_finite() {
+        return f64::INFINITY;
+    }
+    (r.ln() - z).norm() / z.norm()
+}
+
+/// The checks a run needs beyond [`RunSpec::validate`], on the diagram itself: the step must be
+/// stable for every mode and accurate for the fastest (`run.max_pole_error`, with the largest
+/// accurate step in the message), and every procedure must suit the step.
 ///
 /// # Errors
-/// Bad parameters (naming the key), an unknown site, an unstable step, a non-finite state.
+/// The first failed check, naming its key.
+pub fn check_before_run(spec: &RunSpec) -> Result<(), TestbenchError> {
+    spec.validate()?;
+    for r in spec.runs() {
+        check_one(&r)?;
+    }
+    Ok(())
+}
+
+fn check_one(spec: &RunSpec) -> Result<(), TestbenchError> {
+    let s = &spec.run;
+    let method = s.integrator.integrator();
+    let pd = build_diagram(spec, GroundEntry::Exported)?;
+    let lm = linearize(&pd.diagram, &pd.operating_point())?;
+    let modes = poles(&lm)?;
+    let h = s.step_s;
+    let worst = |h: f64| {
+        modes
+            .iter()
+            .filter(|l| l.norm() > 1e-12)
+            .map(|&l| (pole_error(method, l * h), l))
+            .fold((0.0f64, Complex::new(0.0, 0.0)), |a, b| {
+                if b.0 > a.0 || b.0.is_nan() { b } else { a }
+            })
+    };
+    let (err, lambda) = worst(h);
+    if err > s.max_pole_error || err.is_nan() {
+        // The largest accurate step, by bisection (the error grows with h).
+        let (mut lo, mut hi) = (0.0, h);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if worst(mid).0 <= s.max_pole_error {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        let f_hz = lambda.norm() / (2.0 * std::f64::consts::PI);
+        let zeta = -lambda.re / lambda.norm();
+        return Err(bad(
+            "run.step_s",
+            format!(
+                "{h} s is too coarse for design `{}`: its fastest mode ({f_hz:.3} Hz, damping {zeta:.2}) \
+                 gets a pole error of {:.2} % with {} (run.max_pole_error allows {:.2} %); the \
+                 largest accurate step is {lo:.3e} s",
+                spec.platform.name(),
+                100.0 * err,
+                method.name(),
+                100.0 * s.max_pole_error
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Run `spec`'s platform (its `[[compare]]` designs are other runs: [`RunSpec::runs`]): the
+/// time-domain simulation of design + instrument on the site's synthesised ground, reduced by
+/// every procedure, beside the frequency-domain prediction of the same diagram. Deterministic:
+/// the same spec gives bit-identical metrics.
+///
+/// Each metric carries `simulated`, `std_error` and `predicted` (the same estimator's expected
+/// value on the same run, wherever the diagram is linear, [`is_linear`]; `std_error` then comes
+/// from the predicted spectrum, otherwise from batch means of the run itself). Predictions:
+/// each metric's full-spectrum value over the site's ground models (an infinitely long run on a
+/// continuous ground), what a run of this length cannot show, and what lies above the ground
+/// stream's Nyquist frequency. Bands: the Table I bands of each metric's full ground spectrum.
+///
+/// # Errors
+/// Bad parameters (naming the key), an unknown site, an unstable or inaccurate step, a
+/// non-finite state.
 pub fn run(spec: &RunSpec) -> Result<RunReport, TestbenchError> {
     run_with_progress(spec, &|_, _| {})
 }
@@ -339,9 +418,25 @@ pub fn run(spec: &RunSpec) -> Result<RunReport, TestbenchError> {
 /// Steps between two calls of a [`run_with_progress`] callback.
 pub const PROGRESS_INTERVAL_STEPS: u64 = 1 << 16;
 
+/// Feeds every estimator its signal's sample after each step.
+struct EstimatorObserver {
+    /// Per estimator: (exported output index, element).
+    taps: Vec<(usize, usize)>,
+    estimators: Vec<Box<dyn Estimator>>,
+}
+
+impl Observer for EstimatorObserver {
+    #[inline]
+    fn observe(&mut self, _t_s: f64, _step: u64, outputs: &SignalView) {
+        for ((idx, el), e) in self.taps.iter().zip(self.estimators.iter_mut()) {
+            e.observe(outputs.output(*idx)[*el]);
+        }
+    }
+}
+
 /// [`run`], calling `progress(steps_done, steps_total)` every [`PROGRESS_INTERVAL_STEPS`] steps
-/// and at the end (for progress bars). The callback only observes: the report is bit-identical to
-/// [`run`]'s, since running the steps in chunks is the same as running them at once.
+/// and at the end (for progress bars). The callback only observes: the report is bit-identical
+/// to [`run`]'s, since running the steps in chunks is the same as running them at once.
 ///
 /// # Errors
 /// As [`run`].
@@ -349,95 +444,133 @@ pub fn run_with_progress(
     spec: &RunSpec,
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<RunReport, TestbenchError> {
-    spec.validate()?;
-    let site = Site::builtin(&spec.site.name)?;
-    let s = &spec.settings;
+    let spec = &spec.with_platform(spec.platform.clone());
+    check_before_run(spec)?;
+    let site = spec.site.site()?;
+    let s = &spec.run;
     let platform = build_diagram(spec, GroundEntry::Stream)?;
     let diagram = &platform.diagram;
     let synth = GroundSynth::new(&site, s.ground_rate_hz, s.seed)?;
-    let pred = predict(spec, &site, &synth)?;
+
+    let n_total = (s.duration_s / s.step_s).round() as u64;
+    let n_warm = (s.warmup_s / s.step_s).round() as u64;
+    let geometry = RunGeometry {
+        step_s: s.step_s,
+        warmup_steps: n_warm,
+        measured_steps: n_total - n_warm,
+    };
+    let estimators: Vec<Box<dyn Estimator>> = spec
+        .procedure
+        .iter()
+        .flat_map(|p| p.def().estimators(&geometry, &spec.instrument))
+        .collect();
+    let mut taps = Vec::with_capacity(estimators.len());
+    for e in &estimators {
+        let (name, el) = e.signal().output();
+        let idx = diagram.output_index(name).ok_or_else(|| {
+            bad(
+                &format!("metric `{}`", e.name()),
+                format!("the diagram exports no `{name}` (the instrument does not provide it)"),
+            )
+        })?;
+        taps.push((idx, el));
+    }
+    let breakpoints: Vec<f64> = estimators.iter().flat_map(|e| e.breakpoints_hz()).collect();
+    let pred = predict(spec, &site, &synth, &breakpoints)?;
 
     let opts = SimOptions {
         step_s: s.step_s,
-        method: Integrator::Rk4,
+        method: s.integrator.integrator(),
         seed: s.seed,
         t0_s: 0.0,
     };
     let mut sim = platform.simulator(opts)?;
     sim.attach_stream(GROUND_BLOCK, Box::new(GroundStream::from_synth(synth)))?;
-    let n_total = (s.duration_s / s.step_s).round() as u64;
-    let n_warm = (s.warmup_s / s.step_s).round() as u64;
-    let signals: Vec<(&str, usize)> = REPORTED.iter().map(|r| (r.output, r.element)).collect();
-    let mut obs = MomentsObserver::new(diagram, &signals, n_total - n_warm)?;
+    let mut obs = EstimatorObserver { taps, estimators };
     let mut done = 0u64;
     while done < n_total {
         let chunk = PROGRESS_INTERVAL_STEPS.min(n_total - done);
-        // The warm-up (the first `n_warm` steps) is unobserved; a chunk may straddle its end.
-        let warm = n_warm.saturating_sub(done).min(chunk);
-        sim.run_steps(warm, &mut NoObserver)?;
-        sim.run_steps(chunk - warm, &mut obs)?;
+        sim.run_steps(chunk, &mut obs)?;
         done += chunk;
         progress(done, n_total);
     }
-    let measured_s = (n_total - n_warm) as f64 * s.step_s;
+    let measured_s = geometry.measured_s();
 
+    let linear = is_linear(spec);
     let nyquist = 0.5 * s.ground_rate_hz;
     let f_top = pred.grid.upper_hz();
-    let linear = is_linear(spec);
+    let grid = &pred.grid;
+    let spectra = RunSpectra {
+        grid,
+        seen: Signal::ALL.iter().map(|&sg| pred.seen_total(sg)).collect(),
+    };
     let mut metrics = Vec::new();
     let mut predictions = Vec::new();
-    for (k, r) in REPORTED.iter().enumerate() {
-        let m = obs.moments(k);
-        let simulated = m.std_dev() / r.si_per_unit;
-        let (predicted, std_error) = if linear {
-            let (p, se) = pred.run_rms(k, measured_s);
-            (Some(p), se)
+    let mut bands = Vec::new();
+    for e in &obs.estimators {
+        let (unit, si) = e.unit();
+        let (sim_v, sim_se) = e.simulated();
+        let predicted = if spec.platform.is_linear() && (linear || !e.needs_linear()) {
+            e.predict(&spectra)
         } else {
-            let se_v = obs.batch_std_error_of_variance(k) / (r.si_per_unit * r.si_per_unit);
-            (
-                None,
-                if simulated > 0.0 {
-                    se_v / (2.0 * simulated)
-                } else {
-                    0.0
-                },
-            )
+            None
         };
+        let (predicted, std_error) = match predicted {
+            Some((p, se)) => (
+                Some(p / si),
+                if se.is_finite() { se / si } else { sim_se / si },
+            ),
+            None => (None, sim_se / si),
+        };
+        let name = e.name();
         metrics.push(Metric {
-            name: r.metric.to_string(),
-            unit: r.unit.to_string(),
-            simulated,
+            name: name.clone(),
+            unit: unit.clone(),
+            simulated: sim_v / si,
             std_error,
             predicted,
         });
-        predictions.push(Prediction {
-            name: format!("{}_full_spectrum", r.metric),
-            unit: r.unit.to_string(),
-            value: pred.mean_square(k).sqrt(),
-            description: format!(
-                "rms over the site models' whole spectrum (0 to {f_top} Hz), as an infinitely long \
-                 run on a continuous ground would show"
-            ),
-        });
-        predictions.push(Prediction {
-            name: format!("{}_slower_than_run", r.metric),
-            unit: r.unit.to_string(),
-            value: pred.slower_than_run(k, measured_s).sqrt(),
-            description: format!(
-                "rms of the content a {measured_s} s run cannot show (∫S·sinc²(πfT)df: it moves the run mean)"
-            ),
-        });
-        let above = pred.grid.integrate(&pred.full[k], nyquist, f_top);
-        predictions.push(Prediction {
-            name: format!("{}_above_nyquist", r.metric),
-            unit: r.unit.to_string(),
-            value: above.max(0.0).sqrt(),
-            description: format!(
-                "rms of the content above the ground stream's Nyquist frequency {nyquist} Hz"
-            ),
-        });
+        if let (Some(full), Some(_)) = (pred.ground_full(e.signal()), e.weight(0.0)) {
+            let weighted: Vec<f64> = grid
+                .f_hz
+                .iter()
+                .zip(&full)
+                .map(|(&f, &v)| v * e.weight(f).unwrap_or(0.0) / (si * si))
+                .collect();
+            predictions.push(Prediction {
+                name: format!("{name}/ground_full_spectrum"),
+                unit: unit.clone(),
+                value: grid.integrate_all(&weighted).sqrt(),
+                description: format!(
+                    "the ground's share over the site models' whole spectrum (0 to {f_top:.3e} Hz), \
+                     as an infinitely long run on a continuous ground would show"
+                ),
+            });
+            let slower: Vec<f64> = grid
+                .f_hz
+                .iter()
+                .zip(&weighted)
+                .map(|(&f, &v)| v * sinc2(std::f64::consts::PI * f * measured_s))
+                .collect();
+            predictions.push(Prediction {
+                name: format!("{name}/slower_than_run"),
+                unit: unit.clone(),
+                value: grid.integrate_all(&slower).sqrt(),
+                description: format!(
+                    "the ground's share a {measured_s} s run cannot show (∫S·w·sinc²(πfT)df: it moves the run mean)"
+                ),
+            });
+            predictions.push(Prediction {
+                name: format!("{name}/above_nyquist"),
+                unit: unit.clone(),
+                value: grid.integrate(&weighted, nyquist, f_top).max(0.0).sqrt(),
+                description: format!(
+                    "the ground's share above the ground stream's Nyquist frequency {nyquist} Hz"
+                ),
+            });
+            bands.push(band_table(grid, &name, &unit, &weighted));
+        }
     }
-    let bands = vec![band_table(&pred, 0), band_table(&pred, 1)];
     let spec_json = serde_json::to_value(spec).map_err(|e| TestbenchError::InvalidParameter {
         param: "spec".into(),
         reason: format!("cannot be serialised: {e}"),
@@ -448,7 +581,8 @@ pub fn run_with_progress(
         bands,
         metadata: RunMetadata {
             padsim_version: env!("CARGO_PKG_VERSION").to_string(),
-            design: spec.design.name().to_string(),
+            git_revision: option_env!("PADSIM_GIT_REVISION").map(str::to_string),
+            design: spec.platform.name().to_string(),
             site: site.name().to_string(),
             seed: s.seed,
             duration_s: n_total as f64 * s.step_s,
@@ -456,9 +590,11 @@ pub fn run_with_progress(
             measured_s,
             step_s: s.step_s,
             ground_rate_hz: s.ground_rate_hz,
-            integrator: Integrator::Rk4.name().to_string(),
+            integrator: s.integrator.integrator().name().to_string(),
             steps: n_total,
-            samples: obs.moments(0).count(),
+            samples: geometry.measured_steps,
+            linear,
+            sources: pred.sources.iter().map(|x| x.name.clone()).collect(),
             spec: spec_json,
         },
     })

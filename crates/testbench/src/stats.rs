@@ -101,18 +101,11 @@ mod tests {
         // Unit white noise: Var of the sample variance of N samples is 2/N.
         use padsim_random::{StreamSeed, normal_at};
         let n = 160_000u64;
-        let mut batches = [RunningMoments::new(); BATCHES];
-        let per = n / BATCHES as u64;
+        let mut bm = BatchedMoments::new(n);
         for k in 0..n {
-            batches[(k / per) as usize].push(normal_at(StreamSeed::new(3, "white"), k));
+            bm.push(normal_at(StreamSeed::new(3, "white"), k));
         }
-        let obs = MomentsObserver {
-            tracked: vec![],
-            batches: vec![batches],
-            per_batch: per,
-            seen: n,
-        };
-        let se = obs.batch_std_error_of_variance(0);
+        let se = bm.std_error_of_variance();
         let want = (2.0 / n as f64).sqrt();
         // The batch estimate of a standard deviation from BATCHES − 1 degrees of freedom has
         // the relative spread 1/√(2(BATCHES − 1)) (18 % for 16 batches); accept 3σ.
@@ -121,100 +114,91 @@ mod tests {
             (se / want - 1.0).abs() < tol,
             "{se} vs {want} (tolerance {tol})"
         );
+        // The mean of N unit samples has standard error 1/√N.
+        let se_m = bm.std_error_of_mean();
+        let want_m = (1.0 / n as f64).sqrt();
+        assert!((se_m / want_m - 1.0).abs() < tol, "{se_m} vs {want_m}");
     }
 }
 
-/// Number of batches [`MomentsObserver`] splits the measured run into.
+/// Number of batches [`BatchedMoments`] splits a record into.
 pub const BATCHES: usize = 16;
 
-/// An [`padsim_dynamics::Observer`] keeping [`RunningMoments`] of chosen exported-output
-/// elements, over the whole run and over [`BATCHES`] consecutive batches of it (for the
-/// batch-means standard error, [`MomentsObserver::batch_std_error_of_variance`]). Everything is
-/// allocated at construction: observing a step never allocates, and memory does not grow
-/// with the run.
-#[derive(Clone, Debug)]
-pub struct MomentsObserver {
-    tracked: Vec<(usize, usize, RunningMoments)>,
-    batches: Vec<[RunningMoments; BATCHES]>,
+/// [`RunningMoments`] of one signal over a whole record and over [`BATCHES`] consecutive
+/// batches of it, for batch-means standard errors. Fixed size: pushing never allocates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BatchedMoments {
+    total: RunningMoments,
+    batches: [RunningMoments; BATCHES],
     per_batch: u64,
-    seen: u64,
 }
 
-impl MomentsObserver {
-    /// Track element `element` of exported output `name`, for each pair of `signals`, over a
-    /// run of `samples` observations (which sets the batch length; observations beyond it go
-    /// to the last batch).
-    ///
-    /// # Errors
-    /// An unknown output name or an element beyond its size.
-    pub fn new(
-        diagram: &padsim_dynamics::Diagram,
-        signals: &[(&str, usize)],
-        samples: u64,
-    ) -> Result<Self, crate::TestbenchError> {
-        let mut tracked = Vec::with_capacity(signals.len());
-        for &(name, element) in signals {
-            let idx = diagram.output_index(name).ok_or_else(|| {
-                crate::TestbenchError::InvalidParameter {
-                    param: format!("observed output `{name}`"),
-                    reason: format!(
-                        "the diagram exports no such output (known: {})",
-                        diagram.output_names().join(", ")
-                    ),
-                }
-            })?;
-            let size = diagram.output_size(name).unwrap_or(0);
-            if element >= size {
-                return Err(crate::TestbenchError::InvalidParameter {
-                    param: format!("observed output `{name}`"),
-                    reason: format!("element {element} is beyond its size {size}"),
-                });
-            }
-            tracked.push((idx, element, RunningMoments::new()));
-        }
-        let batches = vec![[RunningMoments::new(); BATCHES]; tracked.len()];
-        Ok(MomentsObserver {
-            tracked,
-            batches,
+impl BatchedMoments {
+    /// For a record of `samples` samples (which sets the batch length; samples beyond it go to
+    /// the last batch).
+    pub fn new(samples: u64) -> Self {
+        BatchedMoments {
+            total: RunningMoments::new(),
+            batches: [RunningMoments::new(); BATCHES],
             per_batch: (samples / BATCHES as u64).max(1),
-            seen: 0,
-        })
+        }
     }
 
-    /// The moments of the `k`-th tracked signal.
-    pub fn moments(&self, k: usize) -> &RunningMoments {
-        &self.tracked[k].2
+    /// Add one sample.
+    #[inline]
+    pub fn push(&mut self, x: f64) {
+        let b = ((self.total.count() / self.per_batch) as usize).min(BATCHES - 1);
+        self.total.push(x);
+        self.batches[b].push(x);
     }
 
-    /// Batch-means standard error of the variance of the `k`-th signal: the spread of the
-    /// [`BATCHES`] batch variances over `√BATCHES`. It cannot see content slower than a batch
-    /// (each batch variance is about its own mean), so it is a lower bound for red spectra;
-    /// [`crate::run`] uses it only where no spectrum is predicted.
-    pub fn batch_std_error_of_variance(&self, k: usize) -> f64 {
+    /// The moments of the whole record.
+    pub fn total(&self) -> &RunningMoments {
+        &self.total
+    }
+
+    /// Batch-means standard error of the variance: the spread of the batch variances over
+    /// `√BATCHES`. It cannot see content slower than a batch (each batch variance is about its
+    /// own mean), so it is a lower bound for red spectra; runs use it only where no spectrum is
+    /// predicted. NaN with fewer than two batches of two samples.
+    pub fn std_error_of_variance(&self) -> f64 {
         let mut m = RunningMoments::new();
-        for b in &self.batches[k] {
+        for b in &self.batches {
             if b.count() > 1 {
                 m.push(b.variance());
             }
         }
-        let n = m.count() as f64;
-        if n < 2.0 {
-            f64::NAN
+        spread_of_mean(&m)
+    }
+
+    /// Batch-means standard error of the standard deviation, `σ_V / (2·std)`.
+    pub fn std_error_of_std_dev(&self) -> f64 {
+        let sd = self.total.std_dev();
+        if sd > 0.0 {
+            self.std_error_of_variance() / (2.0 * sd)
         } else {
-            (m.variance() * n / (n - 1.0) / n).sqrt()
+            0.0
         }
+    }
+
+    /// Batch-means standard error of the mean.
+    pub fn std_error_of_mean(&self) -> f64 {
+        let mut m = RunningMoments::new();
+        for b in &self.batches {
+            if b.count() > 0 {
+                m.push(b.mean());
+            }
+        }
+        spread_of_mean(&m)
     }
 }
 
-impl padsim_dynamics::Observer for MomentsObserver {
-    #[inline]
-    fn observe(&mut self, _t_s: f64, _step: u64, outputs: &padsim_dynamics::SignalView) {
-        let b = ((self.seen / self.per_batch) as usize).min(BATCHES - 1);
-        self.seen += 1;
-        for ((idx, el, m), bm) in self.tracked.iter_mut().zip(self.batches.iter_mut()) {
-            let x = outputs.output(*idx)[*el];
-            m.push(x);
-            bm[b].push(x);
-        }
+/// The standard error of the mean of the values pushed into `m` (sample variance with n − 1).
+fn spread_of_mean(m: &RunningMoments) -> f64 {
+    let n = m.count() as f64;
+    if n < 2.0 {
+        f64::NAN
+    } else {
+        (m.variance() * n / (n - 1.0) / n).sqrt()
     }
 }

@@ -34,6 +34,10 @@ pub trait NoiseProcess: Block + Debug {
     /// One-sided PSD (unit²/Hz) at `f_hz` of the process as realised by a simulator stepping at
     /// `step_s` (the held samples included).
     fn psd(&self, f_hz: f64, step_s: f64) -> f64;
+    /// One-sided PSD (unit²/Hz, on `[0, 1/(2h)]`) of the held *sequence* of samples (one per
+    /// step): [`NoiseProcess::psd`] is this times the hold's `sinc²(πfh)`. What a diagram's
+    /// step-end samples see of the process is this through the diagram's ZOH discretisation.
+    fn sequence_psd(&self, f_hz: f64, step_s: f64) -> f64;
     /// SI unit of the output.
     fn unit(&self) -> &str;
     /// A boxed copy, to add to a diagram.
@@ -122,6 +126,9 @@ impl NoiseProcess for HeldWhiteNoise {
     fn psd(&self, f_hz: f64, step_s: f64) -> f64 {
         self.psd * sinc2(PI * f_hz * step_s)
     }
+    fn sequence_psd(&self, _f_hz: f64, _step_s: f64) -> f64 {
+        self.psd
+    }
     fn unit(&self) -> &str {
         &self.unit
     }
@@ -190,6 +197,14 @@ impl NoiseProcess for RandomWalkNoise {
             return f64::INFINITY;
         }
         self.coef * self.coef / (2.0 * PI * PI * f_hz * f_hz)
+    }
+    fn sequence_psd(&self, f_hz: f64, step_s: f64) -> f64 {
+        // increments of variance K²h: 2h·K²h/|1 − e^{−j2πfh}|² = K²h²/(2 sin²(πfh))
+        let s = (PI * f_hz * step_s).sin();
+        if s == 0.0 {
+            return f64::INFINITY;
+        }
+        self.coef * self.coef * step_s * step_s / (2.0 * s * s)
     }
     fn unit(&self) -> &str {
         &self.unit
@@ -295,8 +310,11 @@ impl Block for GaussMarkovNoise {
 
 impl NoiseProcess for GaussMarkovNoise {
     fn psd(&self, f_hz: f64, step_s: f64) -> f64 {
+        self.sequence_psd(f_hz, step_s) * sinc2(PI * f_hz * step_s)
+    }
+    fn sequence_psd(&self, f_hz: f64, step_s: f64) -> f64 {
         let h = step_s;
-        let hold = 2.0 * h * sinc2(PI * f_hz * h);
+        let hold = 2.0 * h;
         self.times_s
             .iter()
             .zip(&self.sigmas)

@@ -1,23 +1,28 @@
-//! The instrument under test on a platform: a rate-integrating gyro with a horizontal input
-//! axis, its case geometry, and the drift-test reduction filter.
+//! The gyro under test: a rate-integrating gyro mounted on the top stage at an orientation,
+//! its case geometry, and its indicated error (indicated rate minus the true Earth-rate
+//! component at the nominal orientation, eqs. 4–7).
 
 use nalgebra::DMatrix;
-use padsim_dynamics::{Block, BlockId, Ctx, LinearModel, Outputs, PortSpec};
+use padsim_dynamics::{Block, Ctx, LinearModel, Outputs, PortSpec};
 use padsim_platforms::PlatformBuild;
-use padsim_platforms::frame::{cross, dot, earth_rate_local, horizontal_axis};
+use padsim_platforms::frame::{DEG_PER_HR_RAD_S, cross, dot, earth_rate_local};
 use padsim_sensors::{RateIntegratingGyro, RateIntegratingGyroParams};
 use serde::{Deserialize, Serialize};
 
 use crate::TestbenchError;
+use crate::instrument::{INDICATED_ERROR_OUTPUT, InstrumentDef, InstrumentKind, Mount, Subtract};
 
-/// Block names the instrument adds to a design's diagram.
+/// One millidegree per hour (rad/s): the unit the gyro's indicated error is reported in.
+pub const MILLIDEG_PER_HR_RAD_S: f64 = 1e-3 * DEG_PER_HR_RAD_S;
+
+/// Block names the gyro adds to a design's diagram.
 pub mod names {
     /// The case-geometry block ([`super::CaseAxes`]).
     pub const CASE: &str = "gyro_case";
-    /// The gyro (`sensors::RateIntegratingGyro`).
+    /// The gyro (`sensors::RateIntegratingGyro`); its noise terms are `gyro/arw`, ….
     pub const GYRO: &str = "gyro";
-    /// The drift-test filter ([`super::DriftFilter`]).
-    pub const FILTER: &str = "drift_filter";
+    /// The indicated-error block (indicated − reference).
+    pub const ERROR: &str = "gyro_error";
     /// Constant exported input: the Earth rate in case axes at the nominal orientation
     /// (3, rad/s).
     pub const EARTH_RATE_NOMINAL: &str = "earth_rate_nominal";
@@ -26,26 +31,25 @@ pub mod names {
     pub const REFERENCE_RATE: &str = "reference_rate";
     /// Constant exported input: the gyro's external torque command (1, rad/s), zero.
     pub const TORQUE_CMD: &str = "gyro_torque_cmd";
-    /// Exported output: the filtered indicated error (1, rad/s).
-    pub const INDICATED_ERROR: &str = "indicated_error";
-    /// Exported output: the unfiltered indicated error (1, rad/s).
-    pub const RAW_ERROR: &str = "raw_indicated_error";
 }
 
-/// The gyro under test and where it sits.
+/// `[instrument] name = "gyro"`: the gyro under test and where it sits.
 ///
-/// The case axes `[IA, OA, SRA]` are: IA horizontal at `input_axis_azimuth_deg` from north
-/// towards east, OA down (vertical), SRA = OA × IA (horizontal; for IA east, SRA points south),
-/// so that IA × SRA = OA as `sensors::RateIntegratingGyro` requires.
+/// The case axes `[IA, OA, SRA]` ([`Mount::axes`]): IA at `input_axis_azimuth_deg` from north
+/// towards east and `input_axis_elevation_deg` above the horizontal, OA perpendicular to it in
+/// the vertical plane through IA (down for a horizontal IA), SRA = OA × IA (for IA east, SRA
+/// points south), so that IA × SRA = OA as `sensors::RateIntegratingGyro` requires.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct GyroUnderTest {
-    /// Azimuth of the input axis from north towards east (deg). Default 90 (east).
+    /// Azimuth of the input axis from north towards east (deg), finite. Default 90 (east).
     pub input_axis_azimuth_deg: f64,
-    /// The gyro's parameters. Default: `sensors`' defaults (τ = 0.2 s, h = 330, 10-Hz rate loop)
-    /// with every error term off — no bias instability, no g or g² sensitivity — so the test
-    /// reads what the platform adds; its dynamics stay in.
-    pub gyro: RateIntegratingGyroParams,
+    /// Elevation of the input axis above the horizontal (deg), in [−90, 90]. Default 0.
+    pub input_axis_elevation_deg: f64,
+    /// The gyro's parameters (`[instrument.params.sensor]`). Default: `sensors`' defaults
+    /// (τ = 0.2 s, h = 330, 10-Hz rate loop) with every error term off — no bias instability,
+    /// no g or g² sensitivity — so the test reads what the platform adds; its dynamics stay in.
+    pub sensor: RateIntegratingGyroParams,
 }
 
 /// The gyro parameters of [`GyroUnderTest::default`]: `sensors`' defaults, error terms zeroed.
@@ -63,32 +67,85 @@ impl Default for GyroUnderTest {
     fn default() -> Self {
         GyroUnderTest {
             input_axis_azimuth_deg: 90.0,
-            gyro: quiet_gyro(),
+            input_axis_elevation_deg: 0.0,
+            sensor: quiet_gyro(),
         }
     }
 }
 
 impl GyroUnderTest {
-    /// Check the parameters (naming the first bad one).
-    pub fn validate(&self) -> Result<(), TestbenchError> {
-        if !self.input_axis_azimuth_deg.is_finite() {
-            return Err(TestbenchError::InvalidParameter {
-                param: "instrument.input_axis_azimuth_deg".into(),
-                reason: format!("must be finite (deg), got {}", self.input_axis_azimuth_deg),
-            });
+    fn mount(&self) -> Mount {
+        Mount {
+            azimuth_deg: self.input_axis_azimuth_deg,
+            elevation_deg: self.input_axis_elevation_deg,
         }
-        self.gyro.validate().map_err(|e| TestbenchError::Sensor {
-            what: "instrument.gyro",
-            error: e,
-        })
     }
 
     /// The case axes `[IA, OA, SRA]` in platform coordinates (rows).
     pub fn case_axes(&self) -> [[f64; 3]; 3] {
-        let ia = horizontal_axis(self.input_axis_azimuth_deg.to_radians());
-        let oa = [0.0, 0.0, 1.0];
-        let sra = cross(oa, ia);
-        [ia, oa, sra]
+        self.mount().axes()
+    }
+}
+
+impl InstrumentDef for GyroUnderTest {
+    fn validate(&self) -> Result<(), TestbenchError> {
+        self.mount().validate()?;
+        self.sensor.validate().map_err(|e| TestbenchError::Sensor {
+            what: "instrument.params.sensor",
+            error: e,
+        })
+    }
+
+    fn kind(&self) -> InstrumentKind {
+        InstrumentKind::Gyro
+    }
+
+    fn report_unit(&self) -> (&'static str, f64) {
+        ("millideg/hr", MILLIDEG_PER_HR_RAD_S)
+    }
+
+    fn is_linear(&self) -> bool {
+        // The float kinematics are linearised exactly to first order; the anisoelastic term is
+        // second order in the accelerations.
+        self.sensor.anisoelastic_deg_per_hr_per_g2 == 0.0
+    }
+
+    /// The platform's attitude, rate and specific force → [`CaseAxes`] →
+    /// `RateIntegratingGyro` (noise terms as disturbances `gyro/…`) → indicated − reference
+    /// ([`INDICATED_ERROR_OUTPUT`], rad/s).
+    fn add(&self, pb: &mut PlatformBuild, latitude_rad: f64) -> Result<(), TestbenchError> {
+        InstrumentDef::validate(self)?;
+        let axes = self.case_axes();
+        let omega = earth_rate_local(latitude_rad);
+        let case = CaseAxes::new(axes, omega);
+        let nominal = case.nominal_rate();
+        let gyro =
+            RateIntegratingGyro::new(self.sensor.clone()).map_err(|e| TestbenchError::Sensor {
+                what: "instrument.params.sensor",
+                error: e,
+            })?;
+        let (att, rate) = (pb.top.attitude, pb.top.rate);
+        let force = pb.top_specific_force();
+        let c = pb.builder.add(names::CASE, case);
+        let g = pb.add_sensor(names::GYRO, gyro);
+        let e = pb.builder.add(names::ERROR, Subtract);
+        let b = &mut pb.builder;
+        b.connect(att.block, att.port, c, "attitude");
+        b.connect(rate.block, rate.port, c, "rate");
+        b.connect(force.block, force.port, c, "specific_force");
+        b.connect(c, "case_rate", g, "case_rate");
+        b.connect(c, "case_force", g, "specific_force");
+        b.connect(g, "indicated_rate", e, "u");
+        b.export_output(INDICATED_ERROR_OUTPUT, e, "y");
+        pb.feed_constant(
+            names::EARTH_RATE_NOMINAL,
+            nominal.to_vec(),
+            c,
+            "earth_rate_nominal",
+        );
+        pb.feed_constant(names::REFERENCE_RATE, vec![nominal[0]], e, "reference");
+        pb.feed_constant(names::TORQUE_CMD, vec![0.0], g, "torque_cmd");
+        Ok(())
     }
 }
 
@@ -195,117 +252,13 @@ impl Block for CaseAxes {
     }
 }
 
-/// The drift test's reduction: the indicated rate minus the true Earth-rate component, through
-/// a first-order filter (the note's eq. 9 filter `1/(1 + τs)`; printed eq. 9 misplaces the √,
-/// NOTES.md).
-///
-/// - Inputs: `indicated_rate` (1, rad/s), `reference_rate` (1, rad/s).
-/// - Outputs: `error` (1, rad/s) — the filtered error `e`; `raw_error` (1, rad/s) —
-///   `indicated − reference`.
-/// - State: `e`. Equation: `τ ė = (indicated − reference) − e`. Parameter: τ (s).
-/// - Linear model: exact.
-#[derive(Clone, Debug)]
-pub struct DriftFilter {
-    time_constant_s: f64,
-}
-
-impl DriftFilter {
-    /// A filter of time constant `time_constant_s` (the caller validates: finite, > 0).
-    pub fn new(time_constant_s: f64) -> Self {
-        DriftFilter { time_constant_s }
-    }
-}
-
-impl Block for DriftFilter {
-    fn input_ports(&self) -> Vec<PortSpec> {
-        vec![
-            PortSpec::scalar("indicated_rate", "rad/s"),
-            PortSpec::scalar("reference_rate", "rad/s"),
-        ]
-    }
-    fn output_ports(&self) -> Vec<PortSpec> {
-        vec![
-            PortSpec::scalar("error", "rad/s"),
-            PortSpec::scalar("raw_error", "rad/s"),
-        ]
-    }
-    fn continuous_states(&self) -> usize {
-        1
-    }
-    fn direct_feedthrough(&self, _input: usize, output: usize) -> bool {
-        output == 1
-    }
-    fn outputs(&self, cx: &Ctx, y: &mut Outputs) {
-        y.set(0, cx.xc[0]);
-        y.set(1, cx.u(0) - cx.u(1));
-    }
-    fn derivatives(&self, cx: &Ctx, dx: &mut [f64]) {
-        dx[0] = (cx.u(0) - cx.u(1) - cx.xc[0]) / self.time_constant_s;
-    }
-    fn linear_model(&self) -> Option<LinearModel> {
-        let t = self.time_constant_s;
-        Some(LinearModel {
-            a: DMatrix::from_element(1, 1, -1.0 / t),
-            b: DMatrix::from_row_slice(1, 2, &[1.0 / t, -1.0 / t]),
-            c: DMatrix::from_row_slice(2, 1, &[1.0, 0.0]),
-            d: DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 1.0, -1.0]),
-        })
-    }
-}
-
-/// Add the gyro under test and the drift-test filter to a design's diagram: the platform's
-/// attitude, rate and specific force → [`CaseAxes`] → `RateIntegratingGyro` →
-/// [`DriftFilter`]; exports [`names::INDICATED_ERROR`] and [`names::RAW_ERROR`]. Constants
-/// (nominal Earth rate, reference rate, zero torque command) enter through
-/// `PlatformBuild::feed_constant`. Returns the gyro's block id.
-pub fn add_gyro_drift_test(
-    pb: &mut PlatformBuild,
-    gut: &GyroUnderTest,
-    latitude_rad: f64,
-    filter_time_constant_s: f64,
-) -> Result<BlockId, TestbenchError> {
-    gut.validate()?;
-    let axes = gut.case_axes();
-    let omega = earth_rate_local(latitude_rad);
-    let case = CaseAxes::new(axes, omega);
-    let nominal = case.nominal_rate();
-    let gyro = RateIntegratingGyro::new(gut.gyro.clone()).map_err(|e| TestbenchError::Sensor {
-        what: "instrument.gyro",
-        error: e,
-    })?;
-    let (att, rate, force) = (pb.attitude, pb.rate, pb.specific_force);
-    let c = pb.builder.add(names::CASE, case);
-    let g = pb.builder.add(names::GYRO, gyro);
-    let f = pb
-        .builder
-        .add(names::FILTER, DriftFilter::new(filter_time_constant_s));
-    pb.builder.connect(att.block, att.port, c, "attitude");
-    pb.builder.connect(rate.block, rate.port, c, "rate");
-    pb.builder
-        .connect(force.block, force.port, c, "specific_force");
-    pb.builder.connect(c, "case_rate", g, "case_rate");
-    pb.builder.connect(c, "case_force", g, "specific_force");
-    pb.builder.connect(g, "indicated_rate", f, "indicated_rate");
-    pb.builder.export_output(names::INDICATED_ERROR, f, "error");
-    pb.builder.export_output(names::RAW_ERROR, f, "raw_error");
-    pb.feed_constant(
-        names::EARTH_RATE_NOMINAL,
-        nominal.to_vec(),
-        c,
-        "earth_rate_nominal",
-    );
-    pb.feed_constant(names::REFERENCE_RATE, vec![nominal[0]], f, "reference_rate");
-    pb.feed_constant(names::TORQUE_CMD, vec![0.0], g, "torque_cmd");
-    Ok(g)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use nalgebra::{Matrix3, Rotation3, Vector3};
     use padsim_dynamics::{Integrator, NoObserver, SimOptions};
     use padsim_platforms::frame::{ARCSEC_RAD, EARTH_RATE_RAD_S, TILT_X, TILT_Y};
-    use padsim_platforms::{GROUND_BLOCK, GroundEntry, SignalStream, bare_floor};
+    use padsim_platforms::{Design, GROUND_BLOCK, GroundEntry, SignalStream};
     use padsim_sensors::earth_rate_in_case;
 
     #[test]
@@ -348,14 +301,13 @@ mod tests {
 
     /// The bare floor tilted by a constant `tilt` on `channel`: the steady filtered error.
     fn steady_error(latitude_deg: f64, channel: usize, tilt_rad: f64) -> f64 {
-        let mut pb = bare_floor(GroundEntry::Stream);
-        add_gyro_drift_test(
-            &mut pb,
-            &GyroUnderTest::default(),
-            latitude_deg.to_radians(),
-            10.0,
-        )
-        .unwrap();
+        let mut pb = Design::named("bare-floor")
+            .unwrap()
+            .build(GroundEntry::Stream)
+            .unwrap();
+        GyroUnderTest::default()
+            .add(&mut pb, latitude_deg.to_radians())
+            .unwrap();
         let pd = pb.build().unwrap();
         let mut sim = pd
             .simulator(SimOptions {
@@ -372,8 +324,8 @@ mod tests {
             })),
         )
         .unwrap();
-        sim.run_steps(40_000, &mut NoObserver).unwrap(); // 400 s = 40 filter time constants
-        sim.output(names::INDICATED_ERROR)[0]
+        sim.run_steps(1000, &mut NoObserver).unwrap(); // 10 s = 50 gyro time constants
+        sim.output(INDICATED_ERROR_OUTPUT)[0]
     }
 
     #[test]
@@ -407,14 +359,27 @@ mod tests {
             ..Default::default()
         };
         assert!(
-            g.validate()
+            InstrumentDef::validate(&g)
                 .unwrap_err()
                 .to_string()
                 .contains("input_axis_azimuth_deg")
         );
+        let g = GyroUnderTest {
+            input_axis_elevation_deg: 91.0,
+            ..Default::default()
+        };
+        assert!(
+            InstrumentDef::validate(&g)
+                .unwrap_err()
+                .to_string()
+                .contains("input_axis_elevation_deg")
+        );
         let mut g = GyroUnderTest::default();
-        g.gyro.gain = -1.0;
-        let e = g.validate().unwrap_err().to_string();
-        assert!(e.contains("instrument.gyro") && e.contains("gain"), "{e}");
+        g.sensor.gain = -1.0;
+        let e = InstrumentDef::validate(&g).unwrap_err().to_string();
+        assert!(
+            e.contains("instrument.params.sensor") && e.contains("gain"),
+            "{e}"
+        );
     }
 }

@@ -1,154 +1,16 @@
-//! Designs: validated parameter structs → diagrams of blocks, with handles to the platform's
-//! motion so that a testbench adds its instrument to the same diagram.
+//! `mit-level-vial`: the MIT Instrumentation Laboratory's servo-leveled platform (Section I,
+//! Figures 4–6, eqs. 1–3): a level vial on each leveling axis drives a torque motor through an
+//! optional network; one stage on the ground.
 
-use padsim_dynamics::{BlockId, Diagram, DiagramBuilder, OperatingPoint, SimOptions, Simulator};
 use padsim_sensors::{LevelVial, LevelVialParams};
 use serde::{Deserialize, Serialize};
 
 use crate::PlatformError;
-use crate::blocks::{
-    GroundInputs, GroundSource, LevelingServo, PlatformKinematics, ground_ports, kinematics_ports,
-};
-use crate::frame::STANDARD_GRAVITY_M_S2;
+use crate::blocks::{LevelingDrive, LevelingServo, drive_ports};
+use crate::stage::{DesignDef, Motion, PlatformBuild, PortRef};
 
-/// Name of the ground block in every design (the stream-source block in
-/// [`GroundEntry::Stream`] diagrams: attach the ground stream to it).
-pub const GROUND_BLOCK: &str = "ground";
-/// Name of the kinematics block in every design.
-pub const KINEMATICS_BLOCK: &str = "kinematics";
-/// Exported input (in [`GroundEntry::Exported`] diagrams): ground acceleration (3, m/s²).
-pub const GROUND_ACCEL_INPUT: &str = "ground_accel";
-/// Exported input: ground attitude (3, rad).
-pub const GROUND_ATTITUDE_INPUT: &str = "ground_attitude";
-/// Exported input: ground angular rate (3, rad/s), the derivative of `ground_attitude`.
-pub const GROUND_RATE_INPUT: &str = "ground_rate";
-/// Exported input: gravity (1, m/s²; set it to g, or leave it at 0 for a perturbation).
-pub const GRAVITY_INPUT: &str = "gravity";
-/// Exported output of every design: platform attitude relative to the true vertical (3, rad).
-pub const ATTITUDE_OUTPUT: &str = "platform_attitude";
-/// Exported output of every design: platform angular rate (3, rad/s).
-pub const RATE_OUTPUT: &str = "platform_rate";
-/// Exported output of every design: specific force at the instrument (3, m/s²).
-pub const SPECIFIC_FORCE_OUTPUT: &str = "specific_force";
-
-/// How the ground enters a design's diagram.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum GroundEntry {
-    /// Through the stream-source block [`GROUND_BLOCK`] ([`GroundSource`]). For time-domain
-    /// runs.
-    Stream,
-    /// As the exported inputs [`GROUND_ACCEL_INPUT`], [`GROUND_ATTITUDE_INPUT`],
-    /// [`GROUND_RATE_INPUT`], so the diagram is linear from the ground to its outputs. For
-    /// frequency-domain analysis.
-    Exported,
-}
-
-/// A reference to an output port of a block in a [`PlatformBuild`]'s builder.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct PortRef {
-    /// The block.
-    pub block: BlockId,
-    /// Its output port.
-    pub port: &'static str,
-}
-
-/// A design's diagram under construction, with handles to the platform's motion at the
-/// instrument. Add the instrument's blocks to `builder`, connect them to the handles, then
-/// [`PlatformBuild::build`].
-///
-/// Constants (gravity, an instrument's nominal Earth rate) enter as exported inputs, recorded
-/// with their values ([`PlatformBuild::feed_constant`]): the diagram stays linear in its
-/// inputs, a constant costs nothing per step, and [`PlatformDiagram::simulator`] and
-/// [`PlatformDiagram::operating_point`] set them.
-#[derive(Debug)]
-pub struct PlatformBuild {
-    /// The builder holding the design's blocks.
-    pub builder: DiagramBuilder,
-    /// Design name (kebab-case).
-    pub design: &'static str,
-    /// How the ground enters.
-    pub entry: GroundEntry,
-    /// Platform attitude relative to the true vertical/azimuth (3, rad).
-    pub attitude: PortRef,
-    /// Platform angular rate relative to the local frame (3, rad/s).
-    pub rate: PortRef,
-    /// Specific force at the instrument, platform frame (3, m/s²).
-    pub specific_force: PortRef,
-    /// Constant exported inputs and their values.
-    pub constants: Vec<(String, Vec<f64>)>,
-}
-
-impl PlatformBuild {
-    /// Feed the constant vector `values` into `to.in_port`, as the exported input `name`
-    /// recorded in [`PlatformBuild::constants`].
-    pub fn feed_constant(&mut self, name: &str, values: Vec<f64>, to: BlockId, in_port: &str) {
-        self.builder.export_input(name, to, in_port);
-        self.constants.push((name.to_string(), values));
-    }
-
-    /// Check and freeze the diagram.
-    ///
-    /// # Errors
-    /// The diagram's checks (`DiagramBuilder::build`), naming the block and port.
-    pub fn build(self) -> Result<PlatformDiagram, PlatformError> {
-        Ok(PlatformDiagram {
-            diagram: self.builder.build()?,
-            design: self.design,
-            entry: self.entry,
-            constants: self.constants,
-        })
-    }
-}
-
-/// A built design (with whatever instrument was added), and its constant inputs.
-#[derive(Clone, Debug)]
-pub struct PlatformDiagram {
-    /// The diagram.
-    pub diagram: Diagram,
-    /// Design name.
-    pub design: &'static str,
-    /// How the ground enters.
-    pub entry: GroundEntry,
-    /// Constant exported inputs and their values.
-    pub constants: Vec<(String, Vec<f64>)>,
-}
-
-impl PlatformDiagram {
-    /// A simulator of the diagram with the constants set. For [`GroundEntry::Stream`] diagrams,
-    /// attach the ground stream to [`GROUND_BLOCK`] before running.
-    ///
-    /// # Errors
-    /// The simulator's option checks (e.g. a step outside the integrator's stability region).
-    pub fn simulator(&self, opts: SimOptions) -> Result<Simulator, PlatformError> {
-        let mut sim = Simulator::new(&self.diagram, opts)?;
-        for (name, v) in &self.constants {
-            sim.set_input(name, v)?;
-        }
-        Ok(sim)
-    }
-
-    /// The operating point of the linear analysis: the constants at their values, the ground
-    /// and the state at zero.
-    pub fn operating_point(&self) -> OperatingPoint {
-        OperatingPoint {
-            t_s: 0.0,
-            state: None,
-            inputs: self.constants.clone(),
-        }
-    }
-}
-
-/// Parameters of `bare-floor`: none (the instrument is bolted to the ground).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BareFloorParams {}
-
-impl BareFloorParams {
-    /// Always valid.
-    pub fn validate(&self) -> Result<(), PlatformError> {
-        Ok(())
-    }
-}
+/// The registry name.
+pub const NAME: &str = "mit-level-vial";
 
 /// A lead-lag network `G(s) = (1 + τ_lead s)/(1 + τ_lag s)` (the note's optional G(s) of
 /// Figure 5, unused in the built system).
@@ -193,7 +55,7 @@ impl Default for MitLevelVialParams {
 
 fn bad(param: &str, reason: impl Into<String>) -> PlatformError {
     PlatformError::InvalidParameter {
-        design: "mit-level-vial",
+        design: NAME,
         param: param.to_string(),
         reason: reason.into(),
     }
@@ -205,7 +67,7 @@ impl MitLevelVialParams {
     /// `s(1+τ₁s)(1+Ts)(1+τ_lag s) + K(1+τ_lead s)` ([`MitLevelVialParams::network_loop_is_stable`]).
     pub fn validate(&self) -> Result<(), PlatformError> {
         self.vial.validate().map_err(|e| PlatformError::Sensor {
-            design: "mit-level-vial",
+            design: NAME,
             error: e,
         })?;
         let k = self.loop_gain_per_s;
@@ -309,174 +171,47 @@ impl MitLevelVialParams {
     }
 }
 
-/// A platform design, named in kebab-case, with its parameters.
-///
-/// Serialised adjacently tagged: `{"name": "mit-level-vial", "params": {...}}` (TOML:
-/// `name = "mit-level-vial"` and a `[design.params]` table; unknown keys are errors).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(
-    tag = "name",
-    content = "params",
-    rename_all = "kebab-case",
-    deny_unknown_fields
-)]
-pub enum Design {
-    /// `mit-level-vial`: level vial → (network) → torque motor → platform, two leveling axes.
-    MitLevelVial(MitLevelVialParams),
-    /// `bare-floor`: the instrument bolted to the ground.
-    BareFloor(BareFloorParams),
-}
-
-impl Default for Design {
-    fn default() -> Self {
-        Design::MitLevelVial(MitLevelVialParams::default())
-    }
-}
-
-/// Names of the designs this crate builds.
-pub const DESIGN_NAMES: [&str; 2] = ["mit-level-vial", "bare-floor"];
-
-impl Design {
-    /// The design's kebab-case name.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Design::MitLevelVial(_) => "mit-level-vial",
-            Design::BareFloor(_) => "bare-floor",
-        }
-    }
-
-    /// The design `name` with default parameters.
-    pub fn by_name(name: &str) -> Result<Design, PlatformError> {
-        match name {
-            "mit-level-vial" => Ok(Design::MitLevelVial(MitLevelVialParams::default())),
-            "bare-floor" => Ok(Design::BareFloor(BareFloorParams::default())),
-            _ => Err(PlatformError::UnknownDesign {
-                name: name.to_string(),
-                known: DESIGN_NAMES.join(", "),
-            }),
-        }
-    }
-
-    /// Validate the parameters.
-    pub fn validate(&self) -> Result<(), PlatformError> {
-        match self {
-            Design::MitLevelVial(p) => p.validate(),
-            Design::BareFloor(p) => p.validate(),
-        }
-    }
-
-    /// Validate and build the design's diagram (without an instrument), its ground entering as
-    /// `entry`.
-    pub fn build(&self, entry: GroundEntry) -> Result<PlatformBuild, PlatformError> {
-        self.validate()?;
-        match self {
-            Design::MitLevelVial(p) => Ok(mit_level_vial(p, entry)?),
-            Design::BareFloor(_) => Ok(bare_floor(entry)),
-        }
-    }
-}
-
-/// Add the ground block and the kinematics, wire them, export the standard outputs.
-fn frame_of(
-    entry: GroundEntry,
-    design: &'static str,
-    leveled: bool,
-) -> (PlatformBuild, BlockId, BlockId) {
-    let mut b = DiagramBuilder::new();
-    let ground = match entry {
-        GroundEntry::Stream => b.add(GROUND_BLOCK, GroundSource),
-        GroundEntry::Exported => {
-            let g = b.add(GROUND_BLOCK, GroundInputs);
-            b.export_input(GROUND_ACCEL_INPUT, g, ground_ports::ACCEL);
-            b.export_input(GROUND_ATTITUDE_INPUT, g, ground_ports::ATTITUDE);
-            b.export_input(GROUND_RATE_INPUT, g, ground_ports::RATE);
-            g
-        }
-    };
-    let kin = b.add(KINEMATICS_BLOCK, PlatformKinematics::new(leveled));
-    b.connect(
-        ground,
-        ground_ports::ACCEL,
-        kin,
-        kinematics_ports::GROUND_ACCEL,
-    );
-    b.connect(
-        ground,
-        ground_ports::ATTITUDE,
-        kin,
-        kinematics_ports::GROUND_ATTITUDE,
-    );
-    b.connect(
-        ground,
-        ground_ports::RATE,
-        kin,
-        kinematics_ports::GROUND_RATE,
-    );
-    b.export_output(ATTITUDE_OUTPUT, kin, kinematics_ports::ATTITUDE);
-    b.export_output(RATE_OUTPUT, kin, kinematics_ports::RATE);
-    b.export_output(SPECIFIC_FORCE_OUTPUT, kin, kinematics_ports::SPECIFIC_FORCE);
-    let mut pb = PlatformBuild {
-        builder: b,
-        design,
-        entry,
-        constants: Vec::new(),
-        attitude: PortRef {
-            block: kin,
-            port: kinematics_ports::ATTITUDE,
-        },
-        rate: PortRef {
-            block: kin,
-            port: kinematics_ports::RATE,
-        },
-        specific_force: PortRef {
-            block: kin,
-            port: kinematics_ports::SPECIFIC_FORCE,
-        },
-    };
-    pb.feed_constant(
-        GRAVITY_INPUT,
-        vec![STANDARD_GRAVITY_M_S2],
-        kin,
-        kinematics_ports::GRAVITY,
-    );
-    (pb, ground, kin)
-}
-
-/// `bare-floor`: the instrument bolted to the ground. Attitude, rate and specific force are the
-/// ground's (kinematics with no drive).
-pub fn bare_floor(entry: GroundEntry) -> PlatformBuild {
-    frame_of(entry, "bare-floor", false).0
-}
-
-/// `mit-level-vial` (Figures 4–6, eqs. 1–3), both leveling axes.
+/// `mit-level-vial` (Figures 4–6, eqs. 1–3), both leveling axes, on a base of motion `base`.
 ///
 /// Per axis `a ∈ {x (tilt about north), y (tilt about east)}`:
 ///
 /// ```text
-///  ground θ₀a ──►(+) δa = θ₀a − φa ──► vial_a: τ₁ v̇ = δa + a_a/g − v
-///                 ▲ −                                   │ v
-///                 └──── φa ◄── servo_a: (I/C) φ̈ + φ̇ = K·G(s)·v
+///  base θa ──►(+) δa = θa − φa ──► vial_a: τ₁ v̇ = δa + a_a/g − v
+///              ▲ −                                   │ v
+///              └──── φa ◄── servo_a: (I/C) φ̈ + φ̇ = K·G(s)·v
 /// ```
 ///
-/// with `a_x = −a_y(ground)` and `a_y = +a_x(ground)` the accelerations a vial along the east
+/// with `a_x = −a_y(base)` and `a_y = +a_x(base)` the accelerations a vial along the east
 /// (resp. north) axis cannot tell from tilt (see [`crate::frame`]). The azimuth follows the
-/// ground. Blocks: `ground`, `kinematics`, `vial_x`, `vial_y` (`sensors::LevelVial`),
-/// `servo_x`, `servo_y` ([`LevelingServo`]: torque motor, network and drive). Loop: `s(1+τ₁s)(1+(I/C)s) + K·G(s) = 0`;
+/// base. Blocks: `drive` ([`LevelingDrive`]), `vial_x`, `vial_y` (`sensors::LevelVial`, with
+/// their noise terms as disturbances `vial_x/noise`, …), `servo_x`, `servo_y`
+/// ([`LevelingServo`]: torque motor, network and drive). Loop: `s(1+τ₁s)(1+(I/C)s) + K·G(s) = 0`;
 /// `δ/θ₀ = s(1+τ₁s)(1+(I/C)s)/(s(1+τ₁s)(1+(I/C)s) + K·G)` ([`MitLevelVialParams::delta_over_theta`]).
-pub fn mit_level_vial(
+pub fn build_stage(
     p: &MitLevelVialParams,
-    entry: GroundEntry,
-) -> Result<PlatformBuild, PlatformError> {
-    p.validate()?;
-    mit_level_vial_unchecked(p, entry)
-}
-
-/// [`mit_level_vial`] without [`MitLevelVialParams::validate`] (the sensors still check theirs).
-fn mit_level_vial_unchecked(
-    p: &MitLevelVialParams,
-    entry: GroundEntry,
-) -> Result<PlatformBuild, PlatformError> {
-    let (mut pb, _ground, kin) = frame_of(entry, "mit-level-vial", true);
+    pb: &mut PlatformBuild,
+    base: Motion,
+) -> Result<Motion, PlatformError> {
+    let drive = pb.builder.add("drive", LevelingDrive);
+    let b = &mut pb.builder;
+    b.connect(
+        base.attitude.block,
+        base.attitude.port,
+        drive,
+        drive_ports::BASE_ATTITUDE,
+    );
+    b.connect(
+        base.rate.block,
+        base.rate.port,
+        drive,
+        drive_ports::BASE_RATE,
+    );
+    b.connect(
+        base.accel.block,
+        base.accel.port,
+        drive,
+        drive_ports::BASE_ACCEL,
+    );
     let lead_lag = p
         .network
         .as_ref()
@@ -484,42 +219,81 @@ fn mit_level_vial_unchecked(
     for (axis, tilt, acc, angle_in, rate_in) in [
         (
             "x",
-            kinematics_ports::TILT_X,
-            kinematics_ports::VIAL_ACCEL_X,
-            kinematics_ports::DRIVE_ANGLE_X,
-            kinematics_ports::DRIVE_RATE_X,
+            drive_ports::TILT_X,
+            drive_ports::VIAL_ACCEL_X,
+            drive_ports::DRIVE_ANGLE_X,
+            drive_ports::DRIVE_RATE_X,
         ),
         (
             "y",
-            kinematics_ports::TILT_Y,
-            kinematics_ports::VIAL_ACCEL_Y,
-            kinematics_ports::DRIVE_ANGLE_Y,
-            kinematics_ports::DRIVE_RATE_Y,
+            drive_ports::TILT_Y,
+            drive_ports::VIAL_ACCEL_Y,
+            drive_ports::DRIVE_ANGLE_Y,
+            drive_ports::DRIVE_RATE_Y,
         ),
     ] {
         let vial = LevelVial::new(p.vial.clone()).map_err(|e| PlatformError::Sensor {
-            design: "mit-level-vial",
+            design: NAME,
             error: e,
         })?;
+        let v = pb.add_sensor(&format!("vial_{axis}"), vial);
         let b = &mut pb.builder;
-        let v = b.add(format!("vial_{axis}"), vial);
         let d = b.add(
             format!("servo_{axis}"),
             LevelingServo::new(p.loop_gain_per_s, p.inertia_over_damping_s, lead_lag),
         );
-        b.connect(kin, tilt, v, "tilt");
-        b.connect(kin, acc, v, "accel");
+        b.connect(drive, tilt, v, "tilt");
+        b.connect(drive, acc, v, "accel");
         b.connect(v, "indicated_tilt", d, "indicated_tilt");
-        b.connect(d, "angle", kin, angle_in);
-        b.connect(d, "rate", kin, rate_in);
+        b.connect(d, "angle", drive, angle_in);
+        b.connect(d, "rate", drive, rate_in);
     }
-    Ok(pb)
+    let at = |port| PortRef { block: drive, port };
+    Ok(Motion {
+        attitude: at(drive_ports::ATTITUDE),
+        rate: at(drive_ports::RATE),
+        accel: at(drive_ports::ACCEL),
+    })
+}
+
+impl DesignDef for MitLevelVialParams {
+    fn validate(&self) -> Result<(), PlatformError> {
+        MitLevelVialParams::validate(self)
+    }
+    fn build(&self, pb: &mut PlatformBuild, base: Motion) -> Result<Motion, PlatformError> {
+        build_stage(self, pb, base)
+    }
+    fn is_linear(&self) -> bool {
+        self.vial.resolution_arcsec == 0.0
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::frame::STANDARD_GRAVITY_M_S2;
+    use crate::stage::{ATTITUDE_OUTPUT, GROUND_ATTITUDE_INPUT, GROUND_RATE_INPUT, GroundEntry};
+    use crate::{Design, GROUND_ACCEL_INPUT};
     use padsim_dynamics::{frequency_response, linearize, poles};
+
+    fn mit_level_vial(
+        p: &MitLevelVialParams,
+        entry: GroundEntry,
+    ) -> Result<PlatformBuild, PlatformError> {
+        Design::MitLevelVial(p.clone()).build(entry)
+    }
+
+    /// The design built without [`MitLevelVialParams::validate`] (the sensors still check theirs).
+    fn mit_level_vial_unchecked(
+        p: &MitLevelVialParams,
+        entry: GroundEntry,
+    ) -> Result<PlatformBuild, PlatformError> {
+        let mut pb = PlatformBuild::on_ground(NAME, entry);
+        let base = pb.top;
+        pb.top = build_stage(p, &mut pb, base)?;
+        pb.export_top();
+        Ok(pb)
+    }
 
     fn cpm(f_hz: f64) -> f64 {
         f_hz * 60.0
@@ -744,7 +518,7 @@ mod tests {
                 .contains("time_constant_s")
         );
         assert!(
-            Design::by_name("nope")
+            Design::named("nope")
                 .unwrap_err()
                 .to_string()
                 .contains("mit-level-vial")
@@ -768,6 +542,17 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("extra"), "{e}");
+        let e = serde_json::from_str::<Design>(r#"{"name":"bare-flor"}"#)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("bare-flor") && e.contains("bare-floor"), "{e}");
+        // params may be left out (defaults), but not put before the name
+        let d: Design = serde_json::from_str(r#"{"name":"mit-level-vial"}"#).unwrap();
+        assert_eq!(d, Design::default());
+        let d: Design =
+            toml::from_str("name = \"mit-level-vial\"\n[params]\nloop_gain_per_s = 0.05\n")
+                .unwrap();
+        assert_eq!(d.name(), "mit-level-vial");
         let d: Design = serde_json::from_str(r#"{"name":"bare-floor","params":{}}"#).unwrap();
         assert_eq!(d.name(), "bare-floor");
         let d: Design =

@@ -1,0 +1,59 @@
+//! The designs, one file each, and their one registry ([`Design`]).
+//!
+//! A design is a parameter struct implementing [`DesignDef`] (validation, its stages on the
+//! ground, linearity); adding one is a new file here plus one row in the `registry!` below —
+//! serde, the name list, `--help` text and validation all come from that row.
+
+pub mod bare_floor;
+pub mod mit_level_vial;
+
+use crate::PlatformError;
+use crate::stage::{DesignDef, GroundEntry, PlatformBuild};
+
+pub use bare_floor::BareFloorParams;
+pub use mit_level_vial::{LeadLagParams, MitLevelVialParams};
+
+crate::registry! {
+    /// A platform design, named in kebab-case, with its parameters. Serialised as
+    /// `{name = "mit-level-vial", params = {...}}` (TOML: `name` and a `[platform.params]`
+    /// table; unknown keys are errors). The default is the first row.
+    pub enum Design: DesignDef, "platform design" {
+        "mit-level-vial" => MitLevelVial(MitLevelVialParams), "level vial → (network) → torque motor → platform on each leveling axis (the note's Figures 4–6, eqs. 1–3)";
+        "bare-floor" => BareFloor(BareFloorParams), "the instrument bolted to the ground (no platform)";
+    }
+}
+
+impl Design {
+    /// The design `name` with default parameters.
+    ///
+    /// # Errors
+    /// [`PlatformError::UnknownDesign`], listing the known names.
+    pub fn named(name: &str) -> Result<Design, PlatformError> {
+        Design::by_name(name).ok_or_else(|| PlatformError::UnknownDesign {
+            name: name.to_string(),
+            known: Design::NAMES.join(", "),
+        })
+    }
+
+    /// Validate the parameters.
+    pub fn validate(&self) -> Result<(), PlatformError> {
+        self.def().validate()
+    }
+
+    /// Whether the design's diagram is linear in its sources ([`DesignDef::is_linear`]).
+    pub fn is_linear(&self) -> bool {
+        self.def().is_linear()
+    }
+
+    /// Validate and build the design's diagram (without an instrument): the ground stage, the
+    /// design's stages on it, and the top stage's standard outputs exported
+    /// ([`PlatformBuild::export_top`]); the ground and the disturbances enter as `entry`.
+    pub fn build(&self, entry: GroundEntry) -> Result<PlatformBuild, PlatformError> {
+        self.validate()?;
+        let mut pb = PlatformBuild::on_ground(self.name(), entry);
+        let base = pb.top;
+        pb.top = self.def().build(&mut pb, base)?;
+        pb.export_top();
+        Ok(pb)
+    }
+}
