@@ -20,6 +20,7 @@ use clap::{Parser, Subcommand};
 
 pub mod csv;
 pub mod dump;
+pub mod output;
 pub mod psd;
 pub mod run;
 pub mod synth;
