@@ -86,8 +86,8 @@ pub enum ScenarioError {
     /// A syntax, type, value or check error at a place in the file.
     #[error("{0}")]
     At(Located),
-    /// The spec cannot be written as TOML (only for specs built in code: e.g. a seed above
-    /// 2⁶³ − 1, which TOML's integers cannot hold).
+    /// The spec cannot be written as TOML (a value serde's TOML writer does not take, such as a
+    /// table path that is not valid UTF-8).
     #[error("cannot write the scenario as TOML: {0}")]
     Dump(String),
 }

@@ -1,7 +1,8 @@
-//! The schema's references outside the file: PSD table files (`site.channels.*.table`),
-//! resolved relative to the scenario file's directory and checked, and built-in PSD names
-//! (`site.channels.*.psd`), checked against `padsim_spectra::builtin_names` with a "did you
-//! mean".
+//! A spec's references outside its file ([`Reference`]): PSD table files
+//! (`site.channels.*.table`), resolved relative to the scenario file's directory and checked
+//! (a regular, readable file of at most [`MAX_TABLE_BYTES`] that parses as a PSD table), and
+//! built-in PSD names (`site.channels.*.psd`), checked against
+//! `padsim_spectra::builtin_names` with a "did you mean".
 
 use std::path::{Path, PathBuf};
 
@@ -13,52 +14,34 @@ use crate::message::suggest;
 /// The largest PSD table file read (16 MiB: about a million rows).
 pub const MAX_TABLE_BYTES: u64 = 16 << 20;
 
-/// A reference that failed: the key path (`site.channels.tilt_x.table`) and what is wrong.
+/// A reference of a spec to something outside its file, found by
+/// [`ScenarioSpec::references`](crate::ScenarioSpec::references).
 #[derive(Debug)]
-pub(crate) struct Bad {
+pub enum Reference<'a> {
+    /// A PSD table file: checked, then rewritten to its resolved, absolute path.
+    TableFile(&'a mut PathBuf),
+    /// A built-in PSD name (`padsim_spectra::builtin_names`).
+    BuiltinPsd(&'a str),
+}
+
+/// A reference that failed: the key path (`site.channels.tilt_x.table`) and what is wrong.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ReferenceError {
+    /// Dotted key path of the reference.
     pub key: String,
+    /// What is wrong with what it refers to.
     pub message: String,
 }
 
-/// Checks the channel overrides of a serialised spec and rewrites every `table` to its
-/// resolved path (`base_dir` joined with the written path, made absolute). Returns whether
-/// anything was rewritten.
-pub(crate) fn resolve_channels(doc: &mut toml::Table, base_dir: &Path) -> Result<bool, Bad> {
-    let Some(channels) = doc
-        .get_mut("site")
-        .and_then(|s| s.as_table_mut())
-        .and_then(|s| s.get_mut("channels"))
-        .and_then(|c| c.as_table_mut())
-    else {
-        return Ok(false);
-    };
-    let mut changed = false;
-    for (channel, entry) in channels.iter_mut() {
-        let Some(entry) = entry.as_table_mut() else {
-            continue;
-        };
-        let key = |k: &str| format!("site.channels.{channel}.{k}");
-        if let Some(name) = entry.get("psd").and_then(|v| v.as_str()) {
-            check_builtin(name).map_err(|message| Bad {
-                key: key("psd"),
-                message,
-            })?;
-        }
-        if let Some(table) = entry.get_mut("table")
-            && let Some(written) = table.as_str()
-        {
-            let resolved = resolve_table(written, base_dir).map_err(|message| Bad {
-                key: key("table"),
-                message,
-            })?;
-            let resolved = resolved.to_string_lossy().into_owned();
-            if resolved != written {
-                *table = toml::Value::String(resolved);
-                changed = true;
-            }
+/// Checks one reference; a table file is resolved against `base_dir` in place.
+pub(crate) fn resolve(r: Reference<'_>, base_dir: &Path) -> Result<(), String> {
+    match r {
+        Reference::BuiltinPsd(name) => check_builtin(name),
+        Reference::TableFile(path) => {
+            *path = resolve_table(path, base_dir)?;
+            Ok(())
         }
     }
-    Ok(changed)
 }
 
 fn check_builtin(name: &str) -> Result<(), String> {
@@ -80,8 +63,8 @@ fn check_builtin(name: &str) -> Result<(), String> {
 
 /// The table file `written` (relative paths are relative to `base_dir`), absolute, after
 /// checking it is a readable PSD table.
-fn resolve_table(written: &str, base_dir: &Path) -> Result<PathBuf, String> {
-    if written.trim().is_empty() {
+fn resolve_table(written: &Path, base_dir: &Path) -> Result<PathBuf, String> {
+    if written.as_os_str().is_empty() {
         return Err("expected the path of a PSD table file, found an empty string".to_string());
     }
     let joined = base_dir.join(written);

@@ -47,10 +47,11 @@ mod message;
 
 pub use error::{Located, ScenarioError};
 pub use file::MAX_SCENARIO_BYTES;
-pub use files::MAX_TABLE_BYTES;
+pub use files::{MAX_TABLE_BYTES, Reference, ReferenceError};
 pub use locate::{KeyIndex, KeyPath, line_col};
 pub use message::suggest;
 
+use padsim_ground::Channel;
 pub use padsim_testbench::RunSpec;
 
 /// The default job's scenario (`scenarios/default.toml`, embedded): `mit-level-vial` beside
@@ -68,11 +69,50 @@ pub trait ScenarioSpec: Serialize + DeserializeOwned {
     /// starts with the dotted key path concerned in backticks (`` `run.step_s` must be … ``),
     /// which is how the error is placed at that key's line.
     fn check(&self) -> Result<(), String>;
+
+    /// Hands each of the spec's references outside its file to `check` (which resolves a
+    /// table file in place), stopping at the first failure, returned with the reference's
+    /// dotted key path. Default: no references.
+    ///
+    /// # Errors
+    /// The first reference `check` refused, with its key path.
+    fn visit_references(
+        &mut self,
+        check: &mut dyn FnMut(Reference<'_>) -> Result<(), String>,
+    ) -> Result<(), ReferenceError> {
+        let _ = check;
+        Ok(())
+    }
 }
 
+/// `RunSpec::validate` then [`padsim_testbench::check_before_run`] (which builds each run's
+/// diagram: the step's stability and accuracy, the procedures against the step).
 impl ScenarioSpec for RunSpec {
     fn check(&self) -> Result<(), String> {
-        self.validate().map_err(|e| e.to_string())
+        padsim_testbench::check_before_run(self).map_err(|e| e.to_string())
+    }
+
+    /// `site.channels.NAME.psd` and `site.channels.NAME.table` of every overridden channel.
+    fn visit_references(
+        &mut self,
+        check: &mut dyn FnMut(Reference<'_>) -> Result<(), String>,
+    ) -> Result<(), ReferenceError> {
+        for ch in Channel::ALL {
+            let Some(o) = self.site.channels.get_mut(ch).as_mut() else {
+                continue;
+            };
+            let failed = |key: &str| {
+                let key = format!("site.channels.{}.{key}", ch.name());
+                move |message| ReferenceError { key, message }
+            };
+            if let Some(name) = o.psd.as_deref() {
+                check(Reference::BuiltinPsd(name)).map_err(failed("psd"))?;
+            }
+            if let Some(table) = o.table.as_mut() {
+                check(Reference::TableFile(table)).map_err(failed("table"))?;
+            }
+        }
+        Ok(())
     }
 }
 
@@ -163,10 +203,11 @@ pub fn parse_as<T: ScenarioSpec>(text: &str, origin: &Path) -> Result<Scenario<T
 
     // 3. References outside the file: PSD names and table files.
     let base_dir = origin.parent().unwrap_or(Path::new(""));
-    let spec = resolve_references(spec, base_dir).map_err(|bad| {
+    let mut spec = spec;
+    spec.visit_references(&mut |r| files::resolve(r, base_dir)).map_err(|bad| {
         let path = KeyPath::parse(&bad.key);
         let offset = index.offset_of(&path).unwrap_or(0);
-        at(offset, Some(bad.key).filter(|k| !k.is_empty()), bad.message)
+        at(offset, Some(bad.key), bad.message)
     })?;
 
     // 4. The schema's own checks (ranges, consistency, the run's numerics).
@@ -181,25 +222,6 @@ pub fn parse_as<T: ScenarioSpec>(text: &str, origin: &Path) -> Result<Scenario<T
         source_path: Some(origin.to_path_buf()),
         text: text.to_string(),
     })
-}
-
-/// Checks `site.channels.*` references and rewrites table paths resolved against `base_dir`.
-fn resolve_references<T: ScenarioSpec>(spec: T, base_dir: &Path) -> Result<T, files::Bad> {
-    let internal = |message: String| files::Bad {
-        key: String::new(),
-        message,
-    };
-    let toml::Value::Table(mut doc) =
-        toml::Value::try_from(&spec).map_err(|e| internal(format!("re-reading the spec: {e}")))?
-    else {
-        return Ok(spec);
-    };
-    if !files::resolve_channels(&mut doc, base_dir)? {
-        return Ok(spec);
-    }
-    toml::Value::Table(doc)
-        .try_into()
-        .map_err(|e| internal(format!("re-reading the spec with resolved paths: {e}")))
 }
 
 /// Splits a check's message into its leading key path and the rest: "`run.step_s` must be …"
@@ -258,8 +280,8 @@ fn one_line(s: &str) -> String {
 /// schema's order, deterministic; parsing it gives the same spec back.
 ///
 /// # Errors
-/// [`ScenarioError::Dump`] if the spec has a value TOML cannot hold (an integer above
-/// 2⁶³ − 1, e.g. a seed set in code; a parsed scenario never has one).
+/// [`ScenarioError::Dump`] if the spec has a value the TOML writer does not take (a table path
+/// that is not valid UTF-8).
 pub fn dump<T: Serialize>(spec: &T) -> Result<String, ScenarioError> {
     toml::to_string(spec).map_err(|e| ScenarioError::Dump(one_line(&e.to_string())))
 }

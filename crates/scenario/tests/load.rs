@@ -134,8 +134,11 @@ fn error_kinds_are_distinguished() {
 }
 
 #[test]
-fn a_seed_toml_cannot_hold_is_a_dump_error() {
+fn every_u64_seed_round_trips() {
     let mut spec = RunSpec::default();
-    spec.run.seed = u64::MAX;
-    assert!(matches!(dump(&spec), Err(ScenarioError::Dump(_))));
+    for seed in [0, 1, i64::MAX as u64, u64::MAX] {
+        spec.run.seed = seed;
+        let text = dump(&spec).unwrap();
+        assert_eq!(parse(&text, Path::new("s.toml")).unwrap().spec, spec);
+    }
 }
