@@ -48,7 +48,8 @@ mod message;
 pub use error::{Located, ScenarioError};
 pub use file::MAX_SCENARIO_BYTES;
 pub use files::{MAX_TABLE_BYTES, Reference, ReferenceError};
-pub use locate::{KeyIndex, KeyPath, line_col};
+pub use locate::{KeyIndex, KeyPath, Segment, line_col};
+use message::Concern;
 pub use message::suggest;
 
 use padsim_ground::Channel;
@@ -197,8 +198,33 @@ pub fn parse_as<T: ScenarioSpec>(text: &str, origin: &Path) -> Result<Scenario<T
     // 2. The schema: unknown keys and names, types.
     let spec: T = toml::from_str(text).map_err(|e| {
         let span = e.span().unwrap_or(0..0);
-        let key = index.path_at(&span).map(|p| p.to_string());
-        at(span.start, key, message::rewrite(e.message()))
+        let mut path = index.path_at(&span).cloned().unwrap_or_default();
+        let mut offset = span.start;
+        let (mut message, concern) = message::rewrite_with_concern(e.message());
+        // Errors raised while reading a whole table carry the table's span: point at the key.
+        let mut refine = |to: KeyPath, path: &mut KeyPath| {
+            if index.contains(&to) {
+                offset = index.offset_of(&to).unwrap_or(offset);
+                *path = to;
+            }
+        };
+        match concern {
+            Concern::UnknownKey(k) if path.0.last() != Some(&Segment::Key(k.clone())) => {
+                refine(path.child(&k), &mut path)
+            }
+            Concern::UnknownName => refine(path.child("name"), &mut path),
+            Concern::NameBeforeParams if !index.contains(&path.child("name")) => {
+                message = "missing key `name` (a named table is `name`, then optional `params`)"
+                    .to_string();
+            }
+            Concern::NotAName => {
+                let found = index.kind_of(&path).unwrap_or("another type");
+                message = format!("expected a name (a string), found {found}");
+            }
+            _ => {}
+        }
+        let key = (!path.is_root()).then(|| path.to_string());
+        at(offset, key, message)
     })?;
 
     // 3. References outside the file: PSD names and table files.

@@ -116,6 +116,8 @@ struct Entry {
     /// The value's span. For a table opened by a header (`[run]`, `[[procedure]]`) this is
     /// the header, not the table's body.
     value: Range<usize>,
+    /// The value's TOML type ("string", "table", ...).
+    kind: &'static str,
 }
 
 /// Every key path of a parsed document with its spans.
@@ -161,6 +163,17 @@ impl KeyIndex {
             .map(|(_, _, p)| p)
     }
 
+    /// Whether `path` itself is written in the document.
+    pub fn contains(&self, path: &KeyPath) -> bool {
+        self.entries.iter().any(|e| e.path == *path)
+    }
+
+    /// The TOML type of the value written at `path` ("string", "integer", "float", "boolean",
+    /// "datetime", "array", "table"), if it is written.
+    pub fn kind_of(&self, path: &KeyPath) -> Option<&'static str> {
+        self.entries.iter().find(|e| e.path == *path).map(|e| e.kind)
+    }
+
     /// Where `path` is written: its key's start (its value's for an array element). A path
     /// absent from the document falls back to its nearest written ancestor; `None` when not
     /// even its top-level table is written.
@@ -191,6 +204,7 @@ fn index_table(table: &DeTable<'_>, at: &KeyPath, out: &mut Vec<Entry>) {
             path: path.clone(),
             key: Some(key.span()),
             value: value.span(),
+            kind: value.get_ref().type_str(),
         });
         index_value(value.get_ref(), &path, out);
     }
@@ -207,6 +221,7 @@ fn index_value(value: &DeValue<'_>, at: &KeyPath, out: &mut Vec<Entry>) {
                     path: path.clone(),
                     key: None,
                     value: item.span(),
+                    kind: item.get_ref().type_str(),
                 });
                 index_value(item.get_ref(), &path, out);
             }
@@ -265,6 +280,10 @@ mod tests {
         assert_eq!(at("procedure[1]"), Some((7, 1)));
         assert_eq!(at("procedure[1].params.x[1]"), Some((9, 20)));
         assert_eq!(at("site.latitude_deg"), None);
+        assert!(ix.contains(&KeyPath::parse("procedure[1].params.x")));
+        assert!(!ix.contains(&KeyPath::parse("procedure[0].params")));
+        assert_eq!(ix.kind_of(&KeyPath::parse("procedure[1].params")), Some("table"));
+        assert_eq!(ix.kind_of(&KeyPath::parse("run.step_s")), Some("float"));
     }
 
     #[test]

@@ -104,6 +104,41 @@ fn replace_word(s: &str, from: &str, to: &str) -> String {
     out
 }
 
+/// What a deserialisation message is about, beyond its text: the error's span is not always
+/// the key concerned (an error raised while reading a whole table carries the table's span).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Concern {
+    /// An unknown key, named.
+    UnknownKey(String),
+    /// An unknown name (a variant: the value of a named table's `name`, or of an enum key).
+    UnknownName,
+    /// A named table's `params` with no `name` before it (in TOML, keys are read in sorted
+    /// order, so the `name` is missing).
+    NameBeforeParams,
+    /// An enum key given another type than a string ("wanted string or table").
+    NotAName,
+    /// Anything else.
+    Other,
+}
+
+/// A deserialisation message rewritten for the scenario's reader, and what it concerns.
+pub fn rewrite_with_concern(message: &str) -> (String, Concern) {
+    let text = rewrite(message);
+    let m = message.trim();
+    let concern = if let Some(rest) = m.strip_prefix("unknown field `") {
+        Concern::UnknownKey(rest.split('`').next().unwrap_or(rest).to_string())
+    } else if m.starts_with("unknown variant `") {
+        Concern::UnknownName
+    } else if m == "`name` must come before `params`" {
+        Concern::NameBeforeParams
+    } else if m.starts_with("wanted string or table") || m.starts_with("wanted exactly 1 element") {
+        Concern::NotAName
+    } else {
+        Concern::Other
+    };
+    (text, concern)
+}
+
 /// A deserialisation message rewritten for the scenario's reader (see the module doc).
 pub fn rewrite(message: &str) -> String {
     let message = message.replace('\n', " ");
@@ -213,6 +248,24 @@ mod tests {
             rewrite("invalid type: string \"map f64\", expected a map"),
             "expected a table, found string \"map f64\""
         );
+    }
+
+    #[test]
+    fn concerns_are_recognised() {
+        assert_eq!(
+            rewrite_with_concern("unknown field `x`, expected `name` or `params`").1,
+            Concern::UnknownKey("x".into())
+        );
+        assert_eq!(
+            rewrite_with_concern("unknown variant `a`, expected `b`").1,
+            Concern::UnknownName
+        );
+        assert_eq!(
+            rewrite_with_concern("`name` must come before `params`").1,
+            Concern::NameBeforeParams
+        );
+        assert_eq!(rewrite_with_concern("wanted string or table").1, Concern::NotAName);
+        assert_eq!(rewrite_with_concern("missing field `name`").1, Concern::Other);
     }
 
     #[test]

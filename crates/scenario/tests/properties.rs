@@ -5,7 +5,12 @@
 
 use std::path::Path;
 
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+use padsim_platforms::Design;
 use padsim_scenario::{RunSpec, ScenarioError, dump, parse};
+use padsim_testbench::{Instrument, Procedure};
 use proptest::prelude::*;
 use toml::{Table, Value};
 
@@ -13,14 +18,14 @@ const ORIGIN: &str = "prop.toml";
 
 /// Cases per property: enough to reach every key with every kind of value over a few runs,
 /// and a few seconds in release.
-const CASES: u32 = 192;
+const CASES: u32 = 1024;
 
 /// The checks every outcome must pass; on success the dump round trip.
 fn check_outcome(text: &str) -> Result<(), TestCaseError> {
-    match parse(text, Path::new(ORIGIN)) {
+    match parse(text, origin()) {
         Ok(s) => {
             let once = dump(&s.spec).map_err(|e| TestCaseError::fail(e.to_string()))?;
-            let back = parse(&once, Path::new(ORIGIN))
+            let back = parse(&once, origin())
                 .map_err(|e| TestCaseError::fail(format!("the dump does not parse: {e}\n{once}")))?;
             prop_assert_eq!(&back.spec, &s.spec);
             let twice = dump(&back.spec).map_err(|e| TestCaseError::fail(e.to_string()))?;
@@ -29,7 +34,8 @@ fn check_outcome(text: &str) -> Result<(), TestCaseError> {
         Err(e) => {
             let line = e.to_string();
             prop_assert!(!line.contains('\n'), "not one line: {line}");
-            prop_assert!(line.starts_with(ORIGIN), "does not name the file: {line}");
+            let file = origin().display().to_string();
+            prop_assert!(line.starts_with(&file), "does not name the file: {line}");
             if let ScenarioError::At(at) = &e {
                 let lines = text.lines().count().max(1);
                 prop_assert!(at.line >= 1 && at.line <= lines + 1, "line {} of {lines}", at.line);
@@ -40,35 +46,69 @@ fn check_outcome(text: &str) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-/// Every key the schema has, in a document: the default spec with every registered design
-/// compared, every procedure listed and every channel overridden, serialised.
-fn full_document() -> Table {
-    let mut spec = RunSpec::default();
-    spec.compare = padsim_platforms::Design::NAMES
-        .iter()
-        .filter_map(|n| padsim_platforms::Design::by_name(n))
-        .collect();
-    spec.procedure = padsim_testbench::Procedure::NAMES
-        .iter()
-        .filter_map(|n| padsim_testbench::Procedure::by_name(n))
-        .collect();
-    let mut doc: Table = toml::from_str(&dump(&spec).unwrap()).unwrap();
-    let channels: Table = ["accel_x", "accel_y", "accel_z", "tilt_x", "tilt_y", "azimuth_z"]
-        .iter()
-        .map(|c| {
-            let mut t = Table::new();
-            t.insert("psd".into(), Value::String("weinstock-accel".into()));
-            t.insert("table".into(), Value::String("table.csv".into()));
-            t.insert("unit".into(), Value::String("g".into()));
-            t.insert("off".into(), Value::Boolean(false));
-            t.insert("scale".into(), Value::Float(1.0));
-            (c.to_string(), Value::Table(t))
-        })
-        .collect();
-    if let Some(Value::Table(site)) = doc.get_mut("site") {
-        site.insert("channels".into(), Value::Table(channels));
-    }
-    doc
+/// The scenario file the documents are parsed as: in a scratch folder holding `table.csv`,
+/// the PSD table the base documents refer to.
+fn origin() -> &'static Path {
+    static ORIGIN_PATH: OnceLock<PathBuf> = OnceLock::new();
+    ORIGIN_PATH.get_or_init(|| {
+        let dir = std::env::temp_dir().join(format!("padsim-scenario-prop-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("table.csv"), "frequency_hz,value\n1e-6,1e-8\n50,1e-12\n").unwrap();
+        dir.join(ORIGIN)
+    })
+}
+
+/// Valid documents holding every key the schema has: one per instrument, with every
+/// registered design compared, every procedure that suits the instrument, and channel
+/// overrides of each kind (a built-in PSD, a table file, off, a scale). Each parses.
+fn base_documents() -> &'static [Table] {
+    static DOCS: OnceLock<Vec<Table>> = OnceLock::new();
+    DOCS.get_or_init(|| {
+        let mut docs = Vec::new();
+        for name in Instrument::NAMES {
+            let mut spec = RunSpec {
+                instrument: Instrument::by_name(name).unwrap(),
+                compare: Design::NAMES.iter().filter_map(|n| Design::by_name(n)).collect(),
+                ..RunSpec::default()
+            };
+            // The procedures that suit the instrument, at the default step or else at a step
+            // fine enough for a fast instrument (the accelerometer's 1-ms lag).
+            for step_s in [spec.run.step_s, 5e-4] {
+                spec.run.step_s = step_s;
+                spec.run.ground_rate_hz = spec.run.ground_rate_hz.max(1.0 / step_s / 5.0);
+                spec.procedure = Procedure::NAMES
+                    .iter()
+                    .filter_map(|n| Procedure::by_name(n))
+                    .filter(|p| {
+                        let one = RunSpec {
+                            procedure: vec![p.clone()],
+                            ..spec.clone()
+                        };
+                        padsim_testbench::check_before_run(&one).is_ok()
+                    })
+                    .collect();
+                if !spec.procedure.is_empty() {
+                    break;
+                }
+            }
+            let mut doc: Table = toml::from_str(&dump(&spec).unwrap()).unwrap();
+            let channels: Table = toml::from_str(
+                "accel_x = { psd = \"weinstock-accel\", scale = 2.0 }\n\
+                 accel_y = { table = \"table.csv\", unit = \"m/s^2\" }\n\
+                 tilt_x = { off = true }\n",
+            )
+            .unwrap();
+            if let Some(Value::Table(site)) = doc.get_mut("site") {
+                site.insert("channels".into(), Value::Table(channels));
+            }
+            let text = toml::to_string(&doc).unwrap();
+            if let Err(e) = parse(&text, origin()) {
+                panic!("base document for `{name}` does not parse: {e}\n{text}");
+            }
+            docs.push(doc);
+        }
+        docs
+    })
 }
 
 /// Every path (a list of keys and indices) of a document, tables and leaves alike.
@@ -171,10 +211,10 @@ fn apply(doc: &mut Value, m: &Mutation) {
 
 /// Names the schema knows (so a random string often hits a valid or near-valid one).
 fn names() -> Vec<String> {
-    let mut v: Vec<String> = padsim_platforms::Design::NAMES
+    let mut v: Vec<String> = Design::NAMES
         .iter()
-        .chain(padsim_testbench::Procedure::NAMES)
-        .chain(padsim_testbench::Instrument::NAMES)
+        .chain(Procedure::NAMES)
+        .chain(Instrument::NAMES)
         .chain(padsim_spectra::builtin_names())
         .map(|s| s.to_string())
         .collect();
@@ -246,7 +286,7 @@ fn mutation() -> impl Strategy<Value = Mutation> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: CASES, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: CASES, failure_persistence: None, ..ProptestConfig::default() })]
 
     #[test]
     fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..512)) {
@@ -280,9 +320,11 @@ proptest! {
 
     #[test]
     fn schema_documents_with_random_values_never_panic(
-        mutations in proptest::collection::vec(mutation(), 1..6),
+        which in any::<usize>(),
+        mutations in proptest::collection::vec(mutation(), 1..4),
     ) {
-        let mut doc = Value::Table(full_document());
+        let docs = base_documents();
+        let mut doc = Value::Table(docs[which % docs.len()].clone());
         for m in &mutations {
             apply(&mut doc, m);
         }
@@ -306,7 +348,7 @@ proptest! {
              [site]\nlatitude_deg = {latitude_deg:?}\n\
              [instrument]\nname = \"gyro\"\n[instrument.params]\ninput_axis_azimuth_deg = {azimuth_deg:?}\n"
         );
-        let s = parse(&text, Path::new(ORIGIN))
+        let s = parse(&text, origin())
             .map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
         prop_assert_eq!(s.spec.run.seed, seed);
         check_outcome(&text)?;
