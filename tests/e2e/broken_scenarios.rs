@@ -77,8 +77,8 @@ const CASES: &[(&str, &str, &[&str])] = &[
     ),
     (
         "unknown_design.toml",
-        "2:8: platform.name: unknown name `mit-level-vail`, expected one of `",
-        &["`bare-floor`", "; did you mean `mit-level-vial`?"],
+        "2:8: platform.name: unknown name `mit-level-vail`, expected `mit-level-vial` or `bare-floor`",
+        &["; did you mean `mit-level-vial`?"],
     ),
     (
         "unknown_compare.toml",
@@ -102,7 +102,7 @@ const CASES: &[(&str, &str, &[&str])] = &[
     ),
     (
         "unknown_channel.toml",
-        "1:15: site.channels.accel_w: unknown key, expected one of `accel_x`",
+        "1:16: site.channels.accel_w: unknown key, expected one of `accel_x`",
         &["`azimuth_z`", "; did you mean `accel_"],
     ),
     (
@@ -120,7 +120,7 @@ const CASES: &[(&str, &str, &[&str])] = &[
     ),
     (
         "missing_name.toml",
-        "1:1: platform: missing key `name`",
+        "1:2: platform: missing key `name` (a named table is `name`, then optional `params`)",
         &[],
     ),
     (

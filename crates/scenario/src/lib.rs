@@ -202,17 +202,23 @@ pub fn parse_as<T: ScenarioSpec>(text: &str, origin: &Path) -> Result<Scenario<T
         let mut offset = span.start;
         let (mut message, concern) = message::rewrite_with_concern(e.message());
         // Errors raised while reading a whole table carry the table's span: point at the key.
-        let mut refine = |to: KeyPath, path: &mut KeyPath| {
-            if index.contains(&to) {
-                offset = index.offset_of(&to).unwrap_or(offset);
+        // (An unknown key is shown at the key, an unknown name at the name.)
+        let mut refine = |to: KeyPath, path: &mut KeyPath, at_value: bool| {
+            let found = if at_value {
+                index.value_offset_of(&to)
+            } else {
+                index.offset_of(&to).filter(|_| index.contains(&to))
+            };
+            if let Some(o) = found {
+                offset = o;
                 *path = to;
             }
         };
         match concern {
             Concern::UnknownKey(k) if path.0.last() != Some(&Segment::Key(k.clone())) => {
-                refine(path.child(&k), &mut path)
+                refine(path.child(&k), &mut path, false)
             }
-            Concern::UnknownName => refine(path.child("name"), &mut path),
+            Concern::UnknownName => refine(path.child("name"), &mut path, true),
             Concern::NameBeforeParams if !index.contains(&path.child("name")) => {
                 message = "missing key `name` (a named table is `name`, then optional `params`)"
                     .to_string();

@@ -174,6 +174,15 @@ impl KeyIndex {
         self.entries.iter().find(|e| e.path == *path).map(|e| e.kind)
     }
 
+    /// Where the value at `path` starts, if it is written (for a table opened by a header, the
+    /// header).
+    pub fn value_offset_of(&self, path: &KeyPath) -> Option<usize> {
+        self.entries
+            .iter()
+            .find(|e| e.path == *path)
+            .map(|e| e.value.start)
+    }
+
     /// Where `path` is written: its key's start (its value's for an array element). A path
     /// absent from the document falls back to its nearest written ancestor; `None` when not
     /// even its top-level table is written.
@@ -284,6 +293,8 @@ mod tests {
         assert!(!ix.contains(&KeyPath::parse("procedure[0].params")));
         assert_eq!(ix.kind_of(&KeyPath::parse("procedure[1].params")), Some("table"));
         assert_eq!(ix.kind_of(&KeyPath::parse("run.step_s")), Some("float"));
+        let v = ix.value_offset_of(&KeyPath::parse("procedure[0].name")).unwrap();
+        assert_eq!(line_col(text, v), (6, 8));
     }
 
     #[test]
