@@ -69,7 +69,11 @@ const CASES: &[(&str, &str, &[&str])] = &[
         "2:8: run.seed: expected a non-negative integer, found float `1.5`",
         &[],
     ),
-    ("huge_number.toml", "2:10: run.step_s: ", &["overflow"]),
+    (
+        "huge_number.toml",
+        "2:10: run.step_s: expected a number a 64-bit float can hold",
+        &["overflows"],
+    ),
     (
         "unknown_integrator.toml",
         "2:14: run.integrator: unknown name `rk45`, expected `rk4` or `euler`",
@@ -138,7 +142,11 @@ const CASES: &[(&str, &str, &[&str])] = &[
         " empty scenario: write at least one table, e.g. [run]",
         &[],
     ),
-    ("syntax_error.toml", "1:", &["invalid TOML"]),
+    (
+        "syntax_error.toml",
+        "1:5: invalid TOML: unclosed table, expected `]`",
+        &[],
+    ),
     (
         "duplicate_key.toml",
         "3:1: ",

@@ -187,7 +187,25 @@ pub fn parse_as<T: ScenarioSpec>(text: &str, origin: &Path) -> Result<Scenario<T
     let index = KeyIndex::new(doc.get_ref());
     if let Some(e) = syntax_errors.first() {
         let span = e.span().unwrap_or(0..0);
-        let key = index.path_at(&span).map(|p| p.to_string());
+        // The key the parser had reached, else the table it was in (plus the key at the error,
+        // e.g. a duplicate key).
+        // (After a syntax error the parser's recovery may give keys odd spans: a key is only
+        // trusted when it is written before the error on the same line.)
+        let same_line = |p: &KeyPath| {
+            index.offset_of(p).is_some_and(|o| {
+                o <= span.start && line_col(text, o).0 == line_col(text, span.start).0
+            })
+        };
+        let key = index.path_at(&span).filter(|p| same_line(p)).cloned().or_else(|| {
+            let table = index.table_before(span.start, text).cloned().unwrap_or_default();
+            let word = text.get(span.clone()).unwrap_or("");
+            let path = match KeyPath::parse(word).0.as_slice() {
+                [Segment::Key(k)] if !k.is_empty() && is_key_path(k) => table.child(k),
+                _ => table,
+            };
+            (!path.is_root()).then_some(path)
+        });
+        let key = key.map(|p| p.to_string());
         let message = format!("invalid TOML: {}", one_line(e.message()));
         return Err(at(span.start, key, message));
     }

@@ -174,6 +174,24 @@ impl KeyIndex {
         self.entries.iter().find(|e| e.path == *path).map(|e| e.kind)
     }
 
+    /// The table whose header (or inline opening) is the last before `offset`: the table a
+    /// syntax error at `offset` is most likely in.
+    pub fn table_before(&self, offset: usize, text: &str) -> Option<&KeyPath> {
+        let opened_by = |e: &Entry| text.as_bytes().get(e.value.start).copied();
+        self.entries
+            .iter()
+            .filter(|e| e.kind == "table" && e.value.start <= offset)
+            .filter(|e| e.key.as_ref().is_none_or(|k| k.start <= offset))
+            .filter(|e| match opened_by(e) {
+                Some(b'[') => true,
+                Some(b'{') => offset < e.value.end,
+                // A table made by a dotted key (`a.b = 1`) has no body to be in.
+                _ => false,
+            })
+            .max_by_key(|e| (e.value.start, e.path.0.len()))
+            .map(|e| &e.path)
+    }
+
     /// Where the value at `path` starts, if it is written (for a table opened by a header, the
     /// header).
     pub fn value_offset_of(&self, path: &KeyPath) -> Option<usize> {
@@ -293,6 +311,11 @@ mod tests {
         assert!(!ix.contains(&KeyPath::parse("procedure[0].params")));
         assert_eq!(ix.kind_of(&KeyPath::parse("procedure[1].params")), Some("table"));
         assert_eq!(ix.kind_of(&KeyPath::parse("run.step_s")), Some("float"));
+        let table = |off: usize| ix.table_before(off, text).map(|p| p.to_string());
+        assert_eq!(table(0), None);
+        assert_eq!(table(text.find("step_s").unwrap()).as_deref(), Some("run"));
+        assert_eq!(table(text.len()).as_deref(), Some("procedure[1]"));
+        assert_eq!(table(text.find("x =").unwrap()).as_deref(), Some("procedure[1].params"));
         let v = ix.value_offset_of(&KeyPath::parse("procedure[0].name")).unwrap();
         assert_eq!(line_col(text, v), (6, 8));
     }

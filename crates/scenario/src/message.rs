@@ -167,6 +167,10 @@ pub fn rewrite(message: &str) -> String {
         }
         return out;
     }
+    if message == "floating-point number overflowed" {
+        return "expected a number a 64-bit float can hold (|x| < 1.8e308), found one that overflows"
+            .to_string();
+    }
     if let Some(rest) = message.strip_prefix("missing field `") {
         let name = rest.split('`').next().unwrap_or(rest);
         return format!("missing key `{name}`");
