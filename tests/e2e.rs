@@ -6,6 +6,8 @@
 mod e2e {
     pub mod drift_test;
     pub mod mit_response;
+    pub mod scenarios;
     pub mod spec_and_determinism;
+    pub mod threshold;
     pub mod walker;
 }

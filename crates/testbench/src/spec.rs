@@ -367,6 +367,19 @@ impl RunSpec {
         }
     }
 
+    /// The shortest `run.duration_s` the spec accepts with its warm-up and procedures: the
+    /// warm-up plus the longest record a procedure needs (and two samples per statistics
+    /// batch). For shortened runs of a scenario (CI).
+    pub fn min_duration_s(&self) -> f64 {
+        let steps = (2 * crate::stats::BATCHES + 2) as f64 * self.run.step_s;
+        let need = self
+            .procedure
+            .iter()
+            .map(|p| p.def().min_measured_s())
+            .fold(steps, f64::max);
+        self.run.warmup_s + need
+    }
+
     /// The runs of the scenario: the platform, then each `[[compare]]` design.
     pub fn runs(&self) -> Vec<RunSpec> {
         std::iter::once(self.platform.clone())
