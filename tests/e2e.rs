@@ -4,6 +4,7 @@
 //! statistical error).
 
 mod e2e {
+    pub mod budget;
     pub mod drift_test;
     pub mod mit_response;
     pub mod scenarios;

@@ -124,6 +124,10 @@ pub struct PlatformBuild {
     /// Every disturbance of the diagram (sensor noise terms, disturbance forces), in the order
     /// added. The ground's channels are not listed: they enter through the ground block.
     pub disturbances: Vec<Disturbance>,
+    /// If set, only the disturbances named here are active; the others are added with a zero
+    /// process (their ports stay driven, their share is zero) — for a noise budget's runs with
+    /// one source on.
+    pub only: Option<Vec<String>>,
     specific_force: Option<PortRef>,
 }
 
@@ -139,6 +143,7 @@ impl PlatformBuild {
             top,
             constants: Vec::new(),
             disturbances: Vec::new(),
+            only: None,
             specific_force: None,
         }
     }
@@ -153,7 +158,8 @@ impl PlatformBuild {
     /// Add a disturbance named `name` feeding `to.in_port`: in [`GroundEntry::Stream`] diagrams
     /// the process's source block (named `name`, so its stream comes from (run seed, name)),
     /// in [`GroundEntry::Exported`] diagrams an exported input `name`. Zero processes are
-    /// added too (their port must be driven); the analysis gives them no weight.
+    /// added too (their port must be driven); the analysis gives them no weight. A disturbance
+    /// left out of [`PlatformBuild::only`] gets a zero process.
     pub fn add_disturbance(
         &mut self,
         name: &str,
@@ -161,6 +167,13 @@ impl PlatformBuild {
         to: BlockId,
         in_port: &str,
     ) {
+        let process = match &self.only {
+            Some(only) if !only.iter().any(|n| n == name) => Arc::new(
+                padsim_dynamics::blocks::HeldWhiteNoise::new(0.0, process.unit())
+                    .expect("a zero level is valid"),
+            ),
+            _ => process,
+        };
         match self.entry {
             GroundEntry::Stream => {
                 let src = self.builder.add_boxed(name, process.to_block());

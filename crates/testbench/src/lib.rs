@@ -19,6 +19,8 @@
 //!   every [`Metric`] (`simulated`, `std_error`, `predicted`) beside the frequency-domain
 //!   prediction ([`predict()`], [`DesignPrediction`]) of the same diagram, linearised with its
 //!   ground and disturbances as exported inputs.
+//! - [`budget()`] ([`Budget`]): each source's share of each metric, per Table I band and in
+//!   total, from the frequency domain; `run.sources` runs the time-domain side.
 //! - [`predict`](mod@predict): error spectra of a linear diagram driven by independent sources,
 //!   what a finite, sampled run can show of them, and the standard error of a run's rms.
 //!
@@ -39,6 +41,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod budget;
 pub mod instrument;
 pub mod predict;
 pub mod procedure;
@@ -47,6 +50,7 @@ mod run;
 pub mod spec;
 pub mod stats;
 
+pub use budget::{Budget, MetricBudget, Share, budget};
 pub use instrument::{
     AccelUnderTest, CaseAxes, GyroUnderTest, INDICATED_ERROR_OUTPUT, INSTRUMENT_INPUT_OUTPUT,
     Instrument, InstrumentDef, MILLIDEG_PER_HR_RAD_S, quiet_gyro,

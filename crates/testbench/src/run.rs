@@ -34,7 +34,7 @@ pub fn build_diagram(
     spec: &RunSpec,
     entry: GroundEntry,
 ) -> Result<PlatformDiagram, TestbenchError> {
-    let mut pb = spec.platform.build(entry)?;
+    let mut pb = spec.platform.build_only(entry, spec.only_sources())?;
     spec.instrument
         .def()
         .add(&mut pb, spec.site.latitude_deg.to_radians())?;
@@ -354,6 +354,25 @@ fn check_one(spec: &RunSpec) -> Result<(), TestbenchError> {
     let s = &spec.run;
     let method = s.integrator.integrator();
     let pd = build_diagram(spec, GroundEntry::Exported)?;
+    if !s.sources.is_empty() {
+        let known: Vec<String> = Channel::ALL
+            .iter()
+            .map(|c| c.stream_name())
+            .chain(pd.disturbances.iter().map(|d| d.name.clone()))
+            .collect();
+        for (i, name) in s.sources.iter().enumerate() {
+            if !known.contains(name) {
+                return Err(bad(
+                    &format!("run.sources[{i}]"),
+                    format!(
+                        "`{name}` is not a source of design `{}` (its sources: {})",
+                        spec.platform.name(),
+                        known.join(", ")
+                    ),
+                ));
+            }
+        }
+    }
     let lm = linearize(&pd.diagram, &pd.operating_point())?;
     let modes = poles(&lm)?;
     let h = s.step_s;
@@ -418,6 +437,52 @@ pub fn run(spec: &RunSpec) -> Result<RunReport, TestbenchError> {
 /// Steps between two calls of a [`run_with_progress`] callback.
 pub const PROGRESS_INTERVAL_STEPS: u64 = 1 << 16;
 
+/// What a run and its prediction share: the site, its synthesis, the run's sampling, one
+/// estimator per metric and the frequency-domain prediction (for the spec's platform).
+pub struct Prepared {
+    /// The site (overrides and `run.sources` applied).
+    pub site: Site,
+    /// Its synthesis at the run's ground rate and seed.
+    pub synth: GroundSynth,
+    /// The run's sampling.
+    pub geometry: RunGeometry,
+    /// One estimator per metric of every procedure, in order.
+    pub estimators: Vec<Box<dyn Estimator>>,
+    /// The prediction of the same diagram, on a grid resolving the estimators' weights.
+    pub pred: DesignPrediction,
+}
+
+/// Set up `spec`'s platform for a run or an analysis (no check: see [`check_before_run`]).
+///
+/// # Errors
+/// Bad parameters, an unknown site, linearisation failures.
+pub fn prepare(spec: &RunSpec) -> Result<Prepared, TestbenchError> {
+    let site = spec.site()?;
+    let s = &spec.run;
+    let synth = GroundSynth::new(&site, s.ground_rate_hz, s.seed)?;
+    let n_total = (s.duration_s / s.step_s).round() as u64;
+    let n_warm = (s.warmup_s / s.step_s).round() as u64;
+    let geometry = RunGeometry {
+        step_s: s.step_s,
+        warmup_steps: n_warm,
+        measured_steps: n_total - n_warm,
+    };
+    let estimators: Vec<Box<dyn Estimator>> = spec
+        .procedure
+        .iter()
+        .flat_map(|p| p.def().estimators(&geometry, &spec.instrument))
+        .collect();
+    let breakpoints: Vec<f64> = estimators.iter().flat_map(|e| e.breakpoints_hz()).collect();
+    let pred = predict(spec, &site, &synth, &breakpoints)?;
+    Ok(Prepared {
+        site,
+        synth,
+        geometry,
+        estimators,
+        pred,
+    })
+}
+
 /// Feeds every estimator its signal's sample after each step.
 struct EstimatorObserver {
     /// Per estimator: (exported output index, element).
@@ -446,24 +511,18 @@ pub fn run_with_progress(
 ) -> Result<RunReport, TestbenchError> {
     let spec = &spec.with_platform(spec.platform.clone());
     check_before_run(spec)?;
-    let site = spec.site.site()?;
+    let Prepared {
+        site,
+        synth,
+        geometry,
+        estimators,
+        pred,
+    } = prepare(spec)?;
     let s = &spec.run;
     let platform = build_diagram(spec, GroundEntry::Stream)?;
     let diagram = &platform.diagram;
-    let synth = GroundSynth::new(&site, s.ground_rate_hz, s.seed)?;
-
-    let n_total = (s.duration_s / s.step_s).round() as u64;
-    let n_warm = (s.warmup_s / s.step_s).round() as u64;
-    let geometry = RunGeometry {
-        step_s: s.step_s,
-        warmup_steps: n_warm,
-        measured_steps: n_total - n_warm,
-    };
-    let estimators: Vec<Box<dyn Estimator>> = spec
-        .procedure
-        .iter()
-        .flat_map(|p| p.def().estimators(&geometry, &spec.instrument))
-        .collect();
+    let n_total = geometry.warmup_steps + geometry.measured_steps;
+    let n_warm = geometry.warmup_steps;
     let mut taps = Vec::with_capacity(estimators.len());
     for e in &estimators {
         let (name, el) = e.signal().output();
@@ -475,9 +534,6 @@ pub fn run_with_progress(
         })?;
         taps.push((idx, el));
     }
-    let breakpoints: Vec<f64> = estimators.iter().flat_map(|e| e.breakpoints_hz()).collect();
-    let pred = predict(spec, &site, &synth, &breakpoints)?;
-
     let opts = SimOptions {
         step_s: s.step_s,
         method: s.integrator.integrator(),

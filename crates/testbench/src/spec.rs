@@ -62,6 +62,11 @@ pub struct RunSettings {
     /// before the run with the largest accurate step. Default 0.01 (the gyro's 10-Hz rate loop
     /// allows steps up to ~0.016 s with RK4).
     pub max_pole_error: f64,
+    /// Only these sources on (names as a report's `metadata.sources` lists them:
+    /// `ground/accel_x`, …, `ground/azimuth_z`, and each disturbance, e.g. `gyro/arw`); the
+    /// others are switched off. Default empty: every source on. For a noise budget's runs with
+    /// one source on.
+    pub sources: Vec<String>,
 }
 
 impl Default for RunSettings {
@@ -74,6 +79,7 @@ impl Default for RunSettings {
             seed: 1,
             ground_rate_hz: 100.0,
             max_pole_error: 0.01,
+            sources: Vec::new(),
         }
     }
 }
@@ -358,6 +364,31 @@ pub(crate) fn bad(param: &str, reason: String) -> TestbenchError {
 }
 
 impl RunSpec {
+    /// The site with its overrides, and every ground channel left out of `run.sources` (when
+    /// that is not empty) switched off.
+    ///
+    /// # Errors
+    /// As [`SiteSpec::site`].
+    pub fn site(&self) -> Result<Site, TestbenchError> {
+        let mut site = self.site.site()?;
+        if !self.run.sources.is_empty() {
+            for ch in Channel::ALL {
+                if !self.run.sources.contains(&ch.stream_name()) {
+                    let zero: Arc<dyn Psd> = Arc::new(ZeroPsd(site.channel(ch).psd.unit()));
+                    site = site
+                        .with_channel(ch, ChannelSpec::new(zero))
+                        .map_err(|e| bad("run.sources", e.to_string()))?;
+                }
+            }
+        }
+        Ok(site)
+    }
+
+    /// The disturbances `run.sources` keeps on (`None`: all).
+    pub fn only_sources(&self) -> Option<&[String]> {
+        (!self.run.sources.is_empty()).then_some(self.run.sources.as_slice())
+    }
+
     /// The same spec with `design` as its platform and no comparisons (one run of a scenario).
     pub fn with_platform(&self, design: Design) -> RunSpec {
         RunSpec {

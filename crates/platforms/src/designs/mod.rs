@@ -49,8 +49,19 @@ impl Design {
     /// design's stages on it, and the top stage's standard outputs exported
     /// ([`PlatformBuild::export_top`]); the ground and the disturbances enter as `entry`.
     pub fn build(&self, entry: GroundEntry) -> Result<PlatformBuild, PlatformError> {
+        self.build_only(entry, None)
+    }
+
+    /// [`Design::build`] with only the disturbances named in `only` active
+    /// ([`PlatformBuild::only`]; `None`: all).
+    pub fn build_only(
+        &self,
+        entry: GroundEntry,
+        only: Option<&[String]>,
+    ) -> Result<PlatformBuild, PlatformError> {
         self.validate()?;
         let mut pb = PlatformBuild::on_ground(self.name(), entry);
+        pb.only = only.map(<[String]>::to_vec);
         let base = pb.top;
         pb.top = self.def().build(&mut pb, base)?;
         pb.export_top();

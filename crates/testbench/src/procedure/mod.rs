@@ -131,6 +131,11 @@ pub trait Estimator: Send {
     fn needs_linear(&self) -> bool {
         true
     }
+    /// Whether the metric's square is additive over independent sources (an rms, an Allan
+    /// deviation: a noise budget splits it; not a mean reading).
+    fn additive(&self) -> bool {
+        true
+    }
     /// The estimator's spectral weight `w(f)` on its signal, without the finite-run part, for
     /// full-spectrum predictions and band tables: the metric's mean square over an infinitely
     /// long run is `∫ S(f) w(f) df`. `None` where there is none.

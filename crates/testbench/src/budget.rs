@@ -1,0 +1,145 @@
+//! Noise budgets: each source's share of each metric, from the frequency domain.
+//!
+//! The sources of a run — the six ground channels and every disturbance — are independent, so a
+//! metric that is a mean square of a linear function of them (an rms about the run mean, a block
+//! average's rms, an Allan variance) is the sum of the sources' mean squares: each source's share
+//! is the same estimator's prediction on that source's seen spectrum alone
+//! ([`Estimator::predict`] on a [`RunSpectra`] holding one source), and the shares add in
+//! quadrature to the prediction of the whole. Per Table I band, a share is the source's part of
+//! the metric's infinite-run mean square in that band (`∫_band S_src·w df`, the estimator's weight
+//! `w`). The time-domain side of a budget is a run with only one source on (`run.sources`).
+
+use serde::{Deserialize, Serialize};
+
+use crate::TestbenchError;
+use crate::predict::{RunSpectra, TABLE_I_BAND_EDGES_HZ};
+use crate::procedure::Signal;
+use crate::run::{Prepared, prepare};
+use crate::spec::RunSpec;
+
+/// One source's share of one metric.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Share {
+    /// The source (`ground/tilt_x`, `gyro/arw`, …).
+    pub source: String,
+    /// Its share of the metric on this run, in the metric's unit (the metric's value were this
+    /// source the only one).
+    pub value: f64,
+    /// Its fraction of the metric's mean square (the fractions of a metric add to 1).
+    pub fraction: f64,
+    /// Its rms per Table I band over an infinitely long run (the bands' edges are
+    /// `padsim_spectra::reference::TABLE_I_BAND_EDGES_HZ`), in the metric's unit.
+    pub bands: Vec<f64>,
+}
+
+/// The budget of one metric.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MetricBudget {
+    /// Metric name (as in the run report).
+    pub metric: String,
+    /// Unit.
+    pub unit: String,
+    /// The metric's prediction on this run (all sources).
+    pub predicted: f64,
+    /// The quadrature sum of the shares (equals `predicted` to the grid's rounding).
+    pub shares_rss: f64,
+    /// Every source with a non-zero share, largest first.
+    pub shares: Vec<Share>,
+}
+
+/// The noise budget of one run (a scenario's platform).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Budget {
+    /// Design name.
+    pub design: String,
+    /// Every source of the run.
+    pub sources: Vec<String>,
+    /// Table I band edges (Hz) of the `bands` columns.
+    pub band_edges_hz: Vec<f64>,
+    /// One budget per additive metric.
+    pub metrics: Vec<MetricBudget>,
+}
+
+/// The frequency-domain noise budget of `spec`'s platform (no time-domain run).
+///
+/// # Errors
+/// As [`crate::check_before_run`] and [`prepare`].
+pub fn budget(spec: &RunSpec) -> Result<Budget, TestbenchError> {
+    let spec = &spec.with_platform(spec.platform.clone());
+    crate::check_before_run(spec)?;
+    let Prepared {
+        estimators, pred, ..
+    } = prepare(spec)?;
+    let linear = crate::is_linear(spec);
+    let grid = &pred.grid;
+    let n_src = pred.sources.len();
+    let one_source = |src: usize| RunSpectra {
+        grid,
+        seen: Signal::ALL
+            .iter()
+            .map(|&sg| pred.seen[sg.index()].as_ref().map(|by| by[src].clone()))
+            .collect(),
+    };
+    let all = RunSpectra {
+        grid,
+        seen: Signal::ALL.iter().map(|&sg| pred.seen_total(sg)).collect(),
+    };
+    let singles: Vec<RunSpectra> = (0..n_src).map(one_source).collect();
+    let mut metrics = Vec::new();
+    for e in &estimators {
+        if !e.additive() || !linear {
+            continue;
+        }
+        let (unit, si) = e.unit();
+        let Some((total, _)) = e.predict(&all) else {
+            continue;
+        };
+        let mut shares = Vec::new();
+        let mut rss = 0.0;
+        for (src, single) in singles.iter().enumerate() {
+            let value = e.predict(single).map_or(0.0, |(v, _)| v);
+            if value <= 0.0 {
+                continue;
+            }
+            rss += value * value;
+            let seen = single.seen(e.signal());
+            let bands = TABLE_I_BAND_EDGES_HZ
+                .windows(2)
+                .map(|w| {
+                    let ms = seen.map_or(0.0, |sp| {
+                        let v = sp.weighted(|f| e.weight(f).unwrap_or(0.0));
+                        grid.integrate(&v, w[0], w[1])
+                    });
+                    ms.max(0.0).sqrt() / si
+                })
+                .collect();
+            shares.push(Share {
+                source: pred.sources[src].name.clone(),
+                value: value / si,
+                fraction: if total > 0.0 {
+                    (value / total).powi(2)
+                } else {
+                    0.0
+                },
+                bands,
+            });
+        }
+        shares.sort_by(|a, b| b.value.total_cmp(&a.value));
+        metrics.push(MetricBudget {
+            metric: e.name(),
+            unit,
+            predicted: total / si,
+            shares_rss: rss.sqrt() / si,
+            shares,
+        });
+    }
+    Ok(Budget {
+        design: spec.platform.name().to_string(),
+        sources: pred.sources.iter().map(|s| s.name.clone()).collect(),
+        band_edges_hz: TABLE_I_BAND_EDGES_HZ.to_vec(),
+        metrics,
+    })
+}
