@@ -8,6 +8,7 @@
 //! Commands:
 //! - `padsim run`: the main job — a platform design on a site with an instrument under test,
 //!   reduced by a test procedure ([`run`]).
+//! - `padsim analyze`: predictions and the noise budget of a scenario ([`analyze`]).
 //! - `padsim synth`: ground-motion synthesis to CSV ([`synth`]).
 //! - `padsim psd`: PSD estimate of a CSV signal per 1/3-decade band beside a model ([`psd`]).
 //! - `padsim list-psds`: the built-in PSD models.
@@ -16,6 +17,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+pub mod analyze;
 pub mod csv;
 pub mod output;
 pub mod psd;
@@ -37,6 +39,9 @@ pub enum Command {
     /// Run platform designs on a site with a gyro under a drift test, and report the error each
     /// platform adds beside its frequency-domain prediction (the main job).
     Run(run::RunArgs),
+    /// Predict a scenario's metrics and its noise budget (each source's share of each metric, per
+    /// Table I band and in total) without a time-domain run; --simulate adds the one-source runs.
+    Analyze(analyze::AnalyzeArgs),
     /// Synthesise ground motion (one channel from a PSD model, or the six channels of a site) to CSV.
     Synth(synth::SynthArgs),
     /// Estimate the PSD of a CSV signal per 1/3-decade band, optionally beside a model.
@@ -61,6 +66,7 @@ pub fn main() -> ExitCode {
 pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Run(a) => run::run(a),
+        Command::Analyze(a) => analyze::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Psd(a) => psd::run(a),
         Command::ListPsds => {

@@ -6,13 +6,13 @@
 //! is the same estimator's prediction on that source's seen spectrum alone
 //! ([`Estimator::predict`] on a [`RunSpectra`] holding one source), and the shares add in
 //! quadrature to the prediction of the whole. Per Table I band, a share is the source's part of
-//! the metric's infinite-run mean square in that band (`∫_band S_src·w df`, the estimator's weight
-//! `w`). The time-domain side of a budget is a run with only one source on (`run.sources`).
+//! the run's mean square in that band (`∫_band S_src·w·(1 − sinc²(πfT)) df`, the estimator's
+//! weight `w`, the run's length `T`). The time-domain side of a budget is a run with only one source on (`run.sources`).
 
 use serde::{Deserialize, Serialize};
 
 use crate::TestbenchError;
-use crate::predict::{RunSpectra, TABLE_I_BAND_EDGES_HZ};
+use crate::predict::{RunSpectra, TABLE_I_BAND_EDGES_HZ, finite_run_weight};
 use crate::procedure::Signal;
 use crate::run::{Prepared, prepare};
 use crate::spec::RunSpec;
@@ -28,8 +28,10 @@ pub struct Share {
     pub value: f64,
     /// Its fraction of the metric's mean square (the fractions of a metric add to 1).
     pub fraction: f64,
-    /// Its rms per Table I band over an infinitely long run (the bands' edges are
-    /// `padsim_spectra::reference::TABLE_I_BAND_EDGES_HZ`), in the metric's unit.
+    /// Its rms per Table I band on this run (the source's seen spectrum through the estimator's
+    /// weight and the finite run's `1 − sinc²(πfT)`; the bands' edges are
+    /// `padsim_spectra::reference::TABLE_I_BAND_EDGES_HZ`), in the metric's unit: their squares
+    /// add to about `value²`.
     pub bands: Vec<f64>,
 }
 
@@ -71,8 +73,12 @@ pub fn budget(spec: &RunSpec) -> Result<Budget, TestbenchError> {
     let spec = &spec.with_platform(spec.platform.clone());
     crate::check_before_run(spec)?;
     let Prepared {
-        estimators, pred, ..
+        estimators,
+        pred,
+        geometry,
+        ..
     } = prepare(spec)?;
+    let measured_s = geometry.measured_s();
     let linear = crate::is_linear(spec);
     let grid = &pred.grid;
     let n_src = pred.sources.len();
@@ -110,7 +116,9 @@ pub fn budget(spec: &RunSpec) -> Result<Budget, TestbenchError> {
                 .windows(2)
                 .map(|w| {
                     let ms = seen.map_or(0.0, |sp| {
-                        let v = sp.weighted(|f| e.weight(f).unwrap_or(0.0));
+                        let v = sp.weighted(|f| {
+                            e.weight(f).unwrap_or(0.0) * finite_run_weight(f, measured_s)
+                        });
                         grid.integrate(&v, w[0], w[1])
                     });
                     ms.max(0.0).sqrt() / si
