@@ -12,6 +12,8 @@
 //! - `padsim synth`: ground-motion synthesis to CSV ([`synth`]).
 //! - `padsim psd`: PSD estimate of a CSV signal per 1/3-decade band beside a model ([`psd`]).
 //! - `padsim list-psds`: the built-in PSD models.
+//! - `padsim list designs|instruments|procedures|sites|psds`: what a scenario can name, from the
+//!   registries.
 
 use std::process::ExitCode;
 
@@ -48,6 +50,28 @@ pub enum Command {
     Psd(psd::PsdArgs),
     /// List the built-in PSD models.
     ListPsds,
+    /// List what a scenario can name: the platform designs, instruments, procedures and sites,
+    /// each with its one-line description (from their registries).
+    List {
+        /// What to list.
+        #[arg(value_enum)]
+        what: ListWhat,
+    },
+}
+
+/// What `padsim list` lists.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum ListWhat {
+    /// Platform designs (`[platform] name = …`).
+    Designs,
+    /// Instruments under test (`[instrument] name = …`).
+    Instruments,
+    /// Test procedures (`[[procedure]] name = …`).
+    Procedures,
+    /// Built-in sites (`[site] name = …`).
+    Sites,
+    /// Built-in PSD models (`[site.channels.*] psd = …`).
+    Psds,
 }
 
 /// Parse the process arguments, run the command, print any error on one line.
@@ -69,6 +93,20 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Command::Analyze(a) => analyze::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Psd(a) => psd::run(a),
+        Command::List { what } => {
+            match what {
+                ListWhat::Designs => list_entries(padsim_platforms::Design::ENTRIES),
+                ListWhat::Instruments => list_entries(padsim_testbench::Instrument::ENTRIES),
+                ListWhat::Procedures => list_entries(padsim_testbench::Procedure::ENTRIES),
+                ListWhat::Sites => {
+                    for name in padsim_ground::Site::builtin_names() {
+                        println!("{name}");
+                    }
+                }
+                ListWhat::Psds => list_psds(),
+            }
+            Ok(())
+        }
         Command::ListPsds => {
             list_psds();
             Ok(())
@@ -80,6 +118,13 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
 pub fn one_line(e: &anyhow::Error) -> String {
     let s = format!("{e:#}");
     s.replace('\n', " ")
+}
+
+fn list_entries(entries: &[(&str, &str)]) {
+    let w = entries.iter().map(|(n, _)| n.len()).max().unwrap_or(0);
+    for (name, desc) in entries {
+        println!("{name:<w$}  {desc}");
+    }
 }
 
 fn list_psds() {

@@ -26,3 +26,17 @@ fn default_scenario_is_the_testbench_default_with_the_bare_floor_beside() {
     let names: Vec<&str> = spec.runs().iter().map(|s| s.platform.name()).collect();
     assert_eq!(names, ["mit-level-vial", "bare-floor"]);
 }
+
+#[test]
+fn list_commands_come_from_the_registries() {
+    use clap::Parser;
+    for what in ["designs", "instruments", "procedures", "sites", "psds"] {
+        let cli = Cli::try_parse_from(["padsim", "list", what]).unwrap();
+        padsim_cli::dispatch(cli).unwrap();
+    }
+    assert!(Cli::try_parse_from(["padsim", "list", "platforms"]).is_err());
+    assert_eq!(
+        padsim_platforms::Design::NAMES.len(),
+        padsim_platforms::Design::ENTRIES.len()
+    );
+}
