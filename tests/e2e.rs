@@ -5,8 +5,11 @@
 
 mod e2e {
     pub mod broken_scenarios;
+    pub mod budget;
     pub mod drift_test;
     pub mod mit_response;
+    pub mod scenarios;
     pub mod spec_and_determinism;
+    pub mod threshold;
     pub mod walker;
 }

@@ -8,16 +8,20 @@
 //! Commands:
 //! - `padsim run`: the main job — a platform design on a site with an instrument under test,
 //!   reduced by a test procedure ([`run`]).
+//! - `padsim analyze`: predictions and the noise budget of a scenario ([`analyze`]).
 //! - `padsim synth`: ground-motion synthesis to CSV ([`synth`]).
 //! - `padsim psd`: PSD estimate of a CSV signal per 1/3-decade band beside a model ([`psd`]).
 //! - `padsim validate`: check scenario files ([`validate`]).
 //! - `padsim dump`: a scenario with every default written out ([`dump`]).
 //! - `padsim list-psds`: the built-in PSD models.
+//! - `padsim list designs|instruments|procedures|sites|psds`: what a scenario can name, from the
+//!   registries.
 
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+pub mod analyze;
 pub mod csv;
 pub mod dump;
 pub mod output;
@@ -41,6 +45,9 @@ pub enum Command {
     /// Run platform designs on a site with a gyro under a drift test, and report the error each
     /// platform adds beside its frequency-domain prediction (the main job).
     Run(run::RunArgs),
+    /// Predict a scenario's metrics and its noise budget (each source's share of each metric, per
+    /// Table I band and in total) without a time-domain run; --simulate adds the one-source runs.
+    Analyze(analyze::AnalyzeArgs),
     /// Synthesise ground motion (one channel from a PSD model, or the six channels of a site) to CSV.
     Synth(synth::SynthArgs),
     /// Estimate the PSD of a CSV signal per 1/3-decade band, optionally beside a model.
@@ -52,6 +59,28 @@ pub enum Command {
     Dump(dump::DumpArgs),
     /// List the built-in PSD models.
     ListPsds,
+    /// List what a scenario can name: the platform designs, instruments, procedures and sites,
+    /// each with its one-line description (from their registries).
+    List {
+        /// What to list.
+        #[arg(value_enum)]
+        what: ListWhat,
+    },
+}
+
+/// What `padsim list` lists.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum ListWhat {
+    /// Platform designs (`[platform] name = …`).
+    Designs,
+    /// Instruments under test (`[instrument] name = …`).
+    Instruments,
+    /// Test procedures (`[[procedure]] name = …`).
+    Procedures,
+    /// Built-in sites (`[site] name = …`).
+    Sites,
+    /// Built-in PSD models (`[site.channels.*] psd = …`).
+    Psds,
 }
 
 /// Parse the process arguments, run the command, print any error on one line.
@@ -72,10 +101,25 @@ pub fn main() -> ExitCode {
 pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Run(a) => run::run(a),
+        Command::Analyze(a) => analyze::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Psd(a) => psd::run(a),
         Command::Validate(a) => validate::run(a),
         Command::Dump(a) => dump::run(a),
+        Command::List { what } => {
+            match what {
+                ListWhat::Designs => list_entries(padsim_platforms::Design::ENTRIES),
+                ListWhat::Instruments => list_entries(padsim_testbench::Instrument::ENTRIES),
+                ListWhat::Procedures => list_entries(padsim_testbench::Procedure::ENTRIES),
+                ListWhat::Sites => {
+                    for name in padsim_ground::Site::builtin_names() {
+                        println!("{name}");
+                    }
+                }
+                ListWhat::Psds => list_psds(),
+            }
+            Ok(())
+        }
         Command::ListPsds => {
             list_psds();
             Ok(())
@@ -107,6 +151,13 @@ impl std::error::Error for Reported {}
 pub fn one_line(e: &anyhow::Error) -> String {
     let s = format!("{e:#}");
     s.replace('\n', " ")
+}
+
+fn list_entries(entries: &[(&str, &str)]) {
+    let w = entries.iter().map(|(n, _)| n.len()).max().unwrap_or(0);
+    for (name, desc) in entries {
+        println!("{name:<w$}  {desc}");
+    }
 }
 
 fn list_psds() {
