@@ -177,6 +177,56 @@ const CASES: &[(&str, &str, &[&str])] = &[
         "3:1: run.step_s: ",
         &["0.03", "max_pole_error"],
     ),
+    (
+        "vial_time_constant_negative.toml",
+        "4:1: platform.params.vial.time_constant_s: design `mit-level-vial`: invalid parameter `time_constant_s`",
+        &["got -1"],
+    ),
+    (
+        "unstable_loop_gain.toml",
+        "4:1: platform.params.loop_gain_per_s: design `mit-level-vial`: parameter `loop_gain_per_s` 5 1/s makes the loop unstable",
+        &["must be < 0.433333 1/s"],
+    ),
+    (
+        "gyro_time_constant_negative.toml",
+        "4:1: instrument.params.sensor.time_constant_s: invalid parameter `time_constant_s` of RateIntegratingGyro",
+        &["got -1"],
+    ),
+    (
+        "negative_filter_time_constant.toml",
+        "3:38: procedure[0].params.time_constants_s[1]: must be finite and > 0 (s), got -1",
+        &[],
+    ),
+    (
+        "procedure_needs_accelerometer.toml",
+        "2:1: procedure[0].name: `accel-threshold` needs an instrument of kind Accelerometer",
+        &["`gyro`"],
+    ),
+    (
+        "unknown_source.toml",
+        "2:12: run.sources[0]: `ground/accel_q` is not a source of design `mit-level-vial`",
+        &["ground/accel_x"],
+    ),
+    (
+        "unknown_site.toml",
+        "2:1: site.name: unknown site 'moon'",
+        &["reference"],
+    ),
+    (
+        "params_on_procedure_without_params.toml",
+        "3:12: procedure[0].params.x: unknown key, this table takes no keys",
+        &[],
+    ),
+    (
+        "empty_averaging_times.toml",
+        "3:12: procedure[0].params.averaging_times_s: must list at least one value (s)",
+        &[],
+    ),
+    (
+        "psd_unit_unsuited_to_channel.toml",
+        "1:1: site.channels.tilt_x: ",
+        &["'weinstock-accel' is in g", "rad"],
+    ),
 ];
 
 fn root() -> &'static Path {

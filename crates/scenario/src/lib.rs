@@ -196,15 +196,22 @@ pub fn parse_as<T: ScenarioSpec>(text: &str, origin: &Path) -> Result<Scenario<T
                 o <= span.start && line_col(text, o).0 == line_col(text, span.start).0
             })
         };
-        let key = index.path_at(&span).filter(|p| same_line(p)).cloned().or_else(|| {
-            let table = index.table_before(span.start, text).cloned().unwrap_or_default();
-            let word = text.get(span.clone()).unwrap_or("");
-            let path = match KeyPath::parse(word).0.as_slice() {
-                [Segment::Key(k)] if !k.is_empty() && is_key_path(k) => table.child(k),
-                _ => table,
-            };
-            (!path.is_root()).then_some(path)
-        });
+        let key = index
+            .path_at(&span)
+            .filter(|p| same_line(p))
+            .cloned()
+            .or_else(|| {
+                let table = index
+                    .table_before(span.start, text)
+                    .cloned()
+                    .unwrap_or_default();
+                let word = text.get(span.clone()).unwrap_or("");
+                let path = match KeyPath::parse(word).0.as_slice() {
+                    [Segment::Key(k)] if !k.is_empty() && is_key_path(k) => table.child(k),
+                    _ => table,
+                };
+                (!path.is_root()).then_some(path)
+            });
         let key = key.map(|p| p.to_string());
         let message = format!("invalid TOML: {}", one_line(e.message()));
         return Err(at(span.start, key, message));
@@ -254,15 +261,21 @@ pub fn parse_as<T: ScenarioSpec>(text: &str, origin: &Path) -> Result<Scenario<T
     // 3. References outside the file: PSD names and table files.
     let base_dir = origin.parent().unwrap_or(Path::new(""));
     let mut spec = spec;
-    spec.visit_references(&mut |r| files::resolve(r, base_dir)).map_err(|bad| {
-        let path = KeyPath::parse(&bad.key);
-        let offset = index.offset_of(&path).unwrap_or(0);
-        at(offset, Some(bad.key), bad.message)
-    })?;
+    spec.visit_references(&mut |r| files::resolve(r, base_dir))
+        .map_err(|bad| {
+            let path = KeyPath::parse(&bad.key);
+            let offset = index.offset_of(&path).unwrap_or(0);
+            at(offset, Some(bad.key), bad.message)
+        })?;
 
     // 4. The schema's own checks (ranges, consistency, the run's numerics).
     spec.check().map_err(|m| {
-        let (path, rest) = split_key_path(&m);
+        let CheckMessage {
+            path,
+            parameter,
+            rest,
+        } = split_key_path(&m);
+        let path = path.map(|p| check_path(&index, p, parameter.as_deref()));
         let offset = path.as_ref().and_then(|p| index.offset_of(p)).unwrap_or(0);
         at(offset, path.map(|p| p.to_string()), one_line(&rest))
     })?;
@@ -274,46 +287,77 @@ pub fn parse_as<T: ScenarioSpec>(text: &str, origin: &Path) -> Result<Scenario<T
     })
 }
 
-/// Splits a check's message into its leading key path and the rest: "`run.step_s` must be …"
-/// → (`run.step_s`, "must be …"). Also takes an unquoted dotted path before a colon
-/// ("instrument.gyro: `tau_s` must be …" → `instrument.gyro.tau_s`), as the sensors' errors
-/// are wrapped, and a wrapped "parameter `p`" after the path (a design's own error).
-fn split_key_path(message: &str) -> (Option<KeyPath>, String) {
+/// A check's message split: its key path, a parameter it names inside that path, and the
+/// rest of the message.
+#[derive(Debug, PartialEq)]
+struct CheckMessage {
+    path: Option<KeyPath>,
+    parameter: Option<String>,
+    rest: String,
+}
+
+/// Splits a check's message: "`run.step_s` must be …" → (`run.step_s`, "must be …"). Also takes
+/// unquoted dotted paths before a colon ("instrument.gyro: `tau_s` must be …" →
+/// `instrument.gyro.tau_s`), as sensors' errors are wrapped, and notes a wrapped "parameter `p`"
+/// after the path (a design's or sensor's own error), to be found inside the path.
+fn split_key_path(message: &str) -> CheckMessage {
     let mut path = KeyPath::default();
     let mut rest = message.trim_start();
-    loop {
-        if let Some(after) = rest.strip_prefix('`')
-            && let Some(end) = after.find('`')
-            && is_key_path(&after[..end])
-        {
-            path.0.extend(KeyPath::parse(&after[..end]).0);
-            rest = after[end + 1..].trim_start_matches(':').trim_start();
-            continue;
-        }
-        if let Some((head, tail)) = rest.split_once(": ")
-            && head.contains('.')
-            && is_key_path(head)
-        {
-            path.0.extend(KeyPath::parse(head).0);
-            rest = tail.trim_start();
-            continue;
-        }
-        break;
-    }
-    // A wrapped parameter error ("`platform.params` design `x`: parameter `loop_gain_per_s` must
-    // be …") is about that parameter inside the path.
-    if !path.is_root()
-        && let Some(i) = rest.find("parameter `")
-        && let Some(end) = rest[i + 11..].find('`')
-        && is_key_path(&rest[i + 11..i + 11 + end])
+    while let Some((head, tail)) = rest.split_once(": ")
+        && head.contains('.')
+        && is_key_path(head)
     {
-        path.0.extend(KeyPath::parse(&rest[i + 11..i + 11 + end]).0);
+        path.0.extend(KeyPath::parse(head).0);
+        rest = tail.trim_start();
+    }
+    if let Some(after) = rest.strip_prefix('`')
+        && let Some(end) = after.find('`')
+        && is_key_path(&after[..end])
+    {
+        path.0.extend(KeyPath::parse(&after[..end]).0);
+        rest = after[end + 1..].trim_start_matches(':').trim_start();
     }
     if path.is_root() {
-        (None, message.to_string())
-    } else {
-        (Some(path), rest.to_string())
+        return CheckMessage {
+            path: None,
+            parameter: None,
+            rest: message.to_string(),
+        };
     }
+    let parameter = rest.find("parameter `").and_then(|i| {
+        let name = &rest[i + 11..];
+        let end = name.find('`')?;
+        is_key_path(&name[..end]).then(|| name[..end].to_string())
+    });
+    CheckMessage {
+        path: Some(path),
+        parameter,
+        rest: rest.to_string(),
+    }
+}
+
+/// Where a check's message belongs: its path, or the parameter it names inside the path when
+/// that is written (directly under it, or in exactly one sub-table, e.g. a design's
+/// `vial.time_constant_s`).
+fn check_path(index: &KeyIndex, path: KeyPath, parameter: Option<&str>) -> KeyPath {
+    let Some(p) = parameter else {
+        return path;
+    };
+    let direct = path.child(p);
+    if index.contains(&direct) {
+        return direct;
+    }
+    let name = Segment::Key(p.to_string());
+    let found = {
+        let mut inside = index
+            .paths_under(&path)
+            .filter(|q| q.0.last() == Some(&name));
+        match (inside.next(), inside.next()) {
+            (Some(q), None) => Some(q.clone()),
+            _ => None,
+        }
+    };
+    found.unwrap_or(path)
 }
 
 fn is_key_path(s: &str) -> bool {
@@ -342,22 +386,65 @@ mod tests {
 
     #[test]
     fn key_paths_are_split_off_check_messages() {
-        let (p, r) = split_key_path("`run.step_s` must be finite and > 0 (s), got -1");
-        assert_eq!(p.unwrap().to_string(), "run.step_s");
-        assert_eq!(r, "must be finite and > 0 (s), got -1");
-        let (p, r) = split_key_path("instrument.params.sensor: `tau_s` must be > 0");
-        assert_eq!(p.unwrap().to_string(), "instrument.params.sensor.tau_s");
-        assert_eq!(r, "must be > 0");
-        let (p, r) = split_key_path(
-            "`platform.params` design `mit-level-vial`: parameter `loop_gain_per_s` must be > 0",
-        );
-        assert_eq!(p.unwrap().to_string(), "platform.params.loop_gain_per_s");
+        let split = |m: &str| {
+            let c = split_key_path(m);
+            (c.path.map(|p| p.to_string()), c.parameter, c.rest)
+        };
         assert_eq!(
-            r,
-            "design `mit-level-vial`: parameter `loop_gain_per_s` must be > 0"
+            split("`run.step_s` must be finite and > 0 (s), got -1"),
+            (
+                Some("run.step_s".into()),
+                None,
+                "must be finite and > 0 (s), got -1".into()
+            )
         );
-        let (p, r) = split_key_path("site: no such site `x`");
-        assert!(p.is_none());
-        assert_eq!(r, "site: no such site `x`");
+        assert_eq!(
+            split("instrument.params.sensor: `tau_s` must be > 0"),
+            (
+                Some("instrument.params.sensor.tau_s".into()),
+                None,
+                "must be > 0".into()
+            )
+        );
+        // Only the first backticked word is a path.
+        assert_eq!(
+            split("`procedure[0].name` `accel-threshold` needs an accelerometer"),
+            (
+                Some("procedure[0].name".into()),
+                None,
+                "`accel-threshold` needs an accelerometer".into()
+            )
+        );
+        assert_eq!(
+            split("`platform.params` design `x`: parameter `loop_gain_per_s` must be > 0"),
+            (
+                Some("platform.params".into()),
+                Some("loop_gain_per_s".into()),
+                "design `x`: parameter `loop_gain_per_s` must be > 0".into()
+            )
+        );
+        assert_eq!(
+            split("site: no such site `x`"),
+            (None, None, "site: no such site `x`".into())
+        );
+    }
+
+    #[test]
+    fn a_named_parameter_is_found_inside_its_path() {
+        let text = "[platform]\nname = \"mit-level-vial\"\n[platform.params]\n\
+                    loop_gain_per_s = 1.0\n[platform.params.vial]\ntime_constant_s = -1.0\n";
+        let index = KeyIndex::new(DeTable::parse(text).unwrap().get_ref());
+        let at =
+            |p: Option<&str>| check_path(&index, KeyPath::parse("platform.params"), p).to_string();
+        assert_eq!(
+            at(Some("loop_gain_per_s")),
+            "platform.params.loop_gain_per_s"
+        );
+        assert_eq!(
+            at(Some("time_constant_s")),
+            "platform.params.vial.time_constant_s"
+        );
+        assert_eq!(at(Some("absent")), "platform.params");
+        assert_eq!(at(None), "platform.params");
     }
 }

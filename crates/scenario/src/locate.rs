@@ -163,6 +163,14 @@ impl KeyIndex {
             .map(|(_, _, p)| p)
     }
 
+    /// Every written path strictly under `path`.
+    pub fn paths_under<'a>(&'a self, path: &'a KeyPath) -> impl Iterator<Item = &'a KeyPath> + 'a {
+        self.entries
+            .iter()
+            .map(|e| &e.path)
+            .filter(move |p| p.0.len() > path.0.len() && p.0.starts_with(&path.0))
+    }
+
     /// Whether `path` itself is written in the document.
     pub fn contains(&self, path: &KeyPath) -> bool {
         self.entries.iter().any(|e| e.path == *path)
@@ -171,7 +179,10 @@ impl KeyIndex {
     /// The TOML type of the value written at `path` ("string", "integer", "float", "boolean",
     /// "datetime", "array", "table"), if it is written.
     pub fn kind_of(&self, path: &KeyPath) -> Option<&'static str> {
-        self.entries.iter().find(|e| e.path == *path).map(|e| e.kind)
+        self.entries
+            .iter()
+            .find(|e| e.path == *path)
+            .map(|e| e.kind)
     }
 
     /// The table whose header (or inline opening) is the last before `offset`: the table a
@@ -309,14 +320,22 @@ mod tests {
         assert_eq!(at("site.latitude_deg"), None);
         assert!(ix.contains(&KeyPath::parse("procedure[1].params.x")));
         assert!(!ix.contains(&KeyPath::parse("procedure[0].params")));
-        assert_eq!(ix.kind_of(&KeyPath::parse("procedure[1].params")), Some("table"));
+        assert_eq!(
+            ix.kind_of(&KeyPath::parse("procedure[1].params")),
+            Some("table")
+        );
         assert_eq!(ix.kind_of(&KeyPath::parse("run.step_s")), Some("float"));
         let table = |off: usize| ix.table_before(off, text).map(|p| p.to_string());
         assert_eq!(table(0), None);
         assert_eq!(table(text.find("step_s").unwrap()).as_deref(), Some("run"));
         assert_eq!(table(text.len()).as_deref(), Some("procedure[1]"));
-        assert_eq!(table(text.find("x =").unwrap()).as_deref(), Some("procedure[1].params"));
-        let v = ix.value_offset_of(&KeyPath::parse("procedure[0].name")).unwrap();
+        assert_eq!(
+            table(text.find("x =").unwrap()).as_deref(),
+            Some("procedure[1].params")
+        );
+        let v = ix
+            .value_offset_of(&KeyPath::parse("procedure[0].name"))
+            .unwrap();
         assert_eq!(line_col(text, v), (6, 8));
     }
 

@@ -268,8 +268,14 @@ mod tests {
             rewrite_with_concern("`name` must come before `params`").1,
             Concern::NameBeforeParams
         );
-        assert_eq!(rewrite_with_concern("wanted string or table").1, Concern::NotAName);
-        assert_eq!(rewrite_with_concern("missing field `name`").1, Concern::Other);
+        assert_eq!(
+            rewrite_with_concern("wanted string or table").1,
+            Concern::NotAName
+        );
+        assert_eq!(
+            rewrite_with_concern("missing field `name`").1,
+            Concern::Other
+        );
     }
 
     #[test]

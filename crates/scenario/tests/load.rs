@@ -3,7 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use padsim_platforms::Design;
-use padsim_scenario::{DEFAULT_SCENARIO, RunSpec, ScenarioError, default_scenario, dump, load, parse};
+use padsim_scenario::{
+    DEFAULT_SCENARIO, RunSpec, ScenarioError, default_scenario, dump, load, parse,
+};
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -28,7 +30,10 @@ fn the_embedded_default_is_the_file_and_the_default_job() {
     assert_eq!(s.spec, want);
     assert_eq!(s.source_path, None);
     assert_eq!(s.text, DEFAULT_SCENARIO);
-    assert_eq!(load(repo().join("scenarios/default.toml")).unwrap().spec, want);
+    assert_eq!(
+        load(repo().join("scenarios/default.toml")).unwrap().spec,
+        want
+    );
 }
 
 #[test]
@@ -66,10 +71,21 @@ fn the_dump_writes_every_default_in_schema_order() {
     ] {
         assert!(text.contains(key), "`{key}` missing from:\n{text}");
     }
-    let order: Vec<usize> = ["[run]", "[site]", "[platform]", "[instrument]", "[[procedure]]", "[log]"]
-        .iter()
-        .map(|h| text.find(&format!("\n{h}\n")).or_else(|| text.starts_with(&format!("{h}\n")).then_some(0)).unwrap_or_else(|| panic!("{h} missing:\n{text}")))
-        .collect();
+    let order: Vec<usize> = [
+        "[run]",
+        "[site]",
+        "[platform]",
+        "[instrument]",
+        "[[procedure]]",
+        "[log]",
+    ]
+    .iter()
+    .map(|h| {
+        text.find(&format!("\n{h}\n"))
+            .or_else(|| text.starts_with(&format!("{h}\n")).then_some(0))
+            .unwrap_or_else(|| panic!("{h} missing:\n{text}"))
+    })
+    .collect();
     assert!(order.windows(2).all(|w| w[0] < w[1]), "{order:?}\n{text}");
     // Deterministic.
     assert_eq!(dump(&s.spec).unwrap(), text);
@@ -87,20 +103,42 @@ fn table_paths_are_relative_to_the_scenario_file() {
     let file = dir.join("s.toml");
     std::fs::write(&file, text).unwrap();
     let s = load(&file).unwrap();
-    let resolved = s.spec.site.channels.tilt_x.as_ref().unwrap().table.clone().unwrap();
-    assert_eq!(resolved, std::fs::canonicalize(dir.join("tilt.csv")).unwrap());
+    let resolved = s
+        .spec
+        .site
+        .channels
+        .tilt_x
+        .as_ref()
+        .unwrap()
+        .table
+        .clone()
+        .unwrap();
+    assert_eq!(
+        resolved,
+        std::fs::canonicalize(dir.join("tilt.csv")).unwrap()
+    );
 
     // The same text elsewhere: the table is looked for beside that file.
     let elsewhere = scratch("elsewhere").join("s.toml");
     let e = parse(text, &elsewhere).unwrap_err().to_string();
-    let want = format!("{}:5:1: site.channels.tilt_x.table: PSD table file ", elsewhere.display());
+    let want = format!(
+        "{}:5:1: site.channels.tilt_x.table: PSD table file ",
+        elsewhere.display()
+    );
     assert!(e.starts_with(&want), "{e}");
     assert!(e.contains("tilt.csv not found"), "{e}");
 
     // A broken table is named with its own line.
-    std::fs::write(dir.join("tilt.csv"), "frequency_hz,value\n1,1e-9\n0.5,1e-9\n").unwrap();
+    std::fs::write(
+        dir.join("tilt.csv"),
+        "frequency_hz,value\n1,1e-9\n0.5,1e-9\n",
+    )
+    .unwrap();
     let e = load(&file).unwrap_err().to_string();
-    assert!(e.contains("s.toml:5:1: site.channels.tilt_x.table: PSD table"), "{e}");
+    assert!(
+        e.contains("s.toml:5:1: site.channels.tilt_x.table: PSD table"),
+        "{e}"
+    );
     assert!(e.contains("line 3"), "{e}");
 }
 
@@ -109,7 +147,10 @@ fn check_errors_point_at_the_key_or_its_table() {
     // Written key: its line.
     let e = parse("[site]\n\nlatitude_deg = 100.0\n", Path::new("a.toml")).unwrap_err();
     let at = e.located().unwrap();
-    assert_eq!((at.line, at.col, at.key.as_deref()), (3, 1, Some("site.latitude_deg")));
+    assert_eq!(
+        (at.line, at.col, at.key.as_deref()),
+        (3, 1, Some("site.latitude_deg"))
+    );
     // A check on a key left at its default: the table's header.
     let e = parse("# x\n[run]\nwarmup_s = 90000.0\n", Path::new("a.toml")).unwrap_err();
     let at = e.located().unwrap();

@@ -25,8 +25,9 @@ fn check_outcome(text: &str) -> Result<(), TestCaseError> {
     match parse(text, origin()) {
         Ok(s) => {
             let once = dump(&s.spec).map_err(|e| TestCaseError::fail(e.to_string()))?;
-            let back = parse(&once, origin())
-                .map_err(|e| TestCaseError::fail(format!("the dump does not parse: {e}\n{once}")))?;
+            let back = parse(&once, origin()).map_err(|e| {
+                TestCaseError::fail(format!("the dump does not parse: {e}\n{once}"))
+            })?;
             prop_assert_eq!(&back.spec, &s.spec);
             let twice = dump(&back.spec).map_err(|e| TestCaseError::fail(e.to_string()))?;
             prop_assert_eq!(twice, once);
@@ -38,7 +39,11 @@ fn check_outcome(text: &str) -> Result<(), TestCaseError> {
             prop_assert!(line.starts_with(&file), "does not name the file: {line}");
             if let ScenarioError::At(at) = &e {
                 let lines = text.lines().count().max(1);
-                prop_assert!(at.line >= 1 && at.line <= lines + 1, "line {} of {lines}", at.line);
+                prop_assert!(
+                    at.line >= 1 && at.line <= lines + 1,
+                    "line {} of {lines}",
+                    at.line
+                );
                 prop_assert!(at.col >= 1);
             }
         }
@@ -53,7 +58,11 @@ fn origin() -> &'static Path {
     ORIGIN_PATH.get_or_init(|| {
         let dir = std::env::temp_dir().join(format!("padsim-scenario-prop-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        std::fs::write(dir.join("table.csv"), "frequency_hz,value\n1e-6,1e-8\n50,1e-12\n").unwrap();
+        std::fs::write(
+            dir.join("table.csv"),
+            "frequency_hz,value\n1e-6,1e-8\n50,1e-12\n",
+        )
+        .unwrap();
         dir.join(ORIGIN)
     })
 }
@@ -68,7 +77,10 @@ fn base_documents() -> &'static [Table] {
         for name in Instrument::NAMES {
             let mut spec = RunSpec {
                 instrument: Instrument::by_name(name).unwrap(),
-                compare: Design::NAMES.iter().filter_map(|n| Design::by_name(n)).collect(),
+                compare: Design::NAMES
+                    .iter()
+                    .filter_map(|n| Design::by_name(n))
+                    .collect(),
                 ..RunSpec::default()
             };
             // The procedures that suit the instrument, at the default step or else at a step
@@ -268,8 +280,17 @@ fn key() -> impl Strategy<Value = String> {
     prop_oneof![
         "[a-z_]{1,12}",
         proptest::sample::select(vec![
-            "name", "params", "step_s", "seed", "psd", "table", "off", "scale", "enabled",
-            "duration_s", "taus_s",
+            "name",
+            "params",
+            "step_s",
+            "seed",
+            "psd",
+            "table",
+            "off",
+            "scale",
+            "enabled",
+            "duration_s",
+            "taus_s",
         ])
         .prop_map(String::from),
         "\\PC{1,8}",
