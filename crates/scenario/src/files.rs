@@ -15,7 +15,7 @@ use crate::message::suggest;
 pub const MAX_TABLE_BYTES: u64 = 16 << 20;
 
 /// A reference of a spec to something outside its file, found by
-/// [`ScenarioSpec::references`](crate::ScenarioSpec::references).
+/// [`ScenarioSpec::visit_references`](crate::ScenarioSpec::visit_references).
 #[derive(Debug)]
 pub enum Reference<'a> {
     /// A PSD table file: checked, then rewritten to its resolved, absolute path.

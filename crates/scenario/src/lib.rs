@@ -1,5 +1,5 @@
 //! padsim-scenario: scenario files — strict TOML loading into the testbench's
-//! [`RunSpec`](padsim_testbench::RunSpec), errors that name the file, line, column and key
+//! [`RunSpec`], errors that name the file, line, column and key
 //! path, and dumping a spec back with every default written out.
 //!
 //! Main items:
