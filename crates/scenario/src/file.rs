@@ -39,7 +39,7 @@ fn kind_of(meta: &std::fs::Metadata) -> &'static str {
 }
 
 /// Reads a whole text file of at most `limit` bytes, refusing what is not one (see the module
-/// doc). `what` names the file in errors.
+/// doc); errors name the file as given.
 pub(crate) fn read_text_limited(path: &Path, limit: u64) -> Result<String, ScenarioError> {
     let name = path.display().to_string();
     let io = |e: std::io::Error| match e.kind() {
