@@ -40,13 +40,13 @@ pub struct ScenarioReport {
     pub runs: Vec<RunReport>,
 }
 
-/// Load the scenario: `file`, or the built-in default.
+/// Load the scenario (strictly, checked before any run: `padsim_scenario::load`): `file`, or the
+/// built-in default.
 pub fn load(file: Option<&Path>) -> Result<RunSpec> {
-    let text = match file {
-        Some(p) => std::fs::read_to_string(p).with_context(|| format!("{}", p.display()))?,
-        None => include_str!("../../../scenarios/default.toml").to_string(),
-    };
-    toml::from_str(&text).map_err(|e| anyhow::anyhow!("{e}"))
+    Ok(match file {
+        Some(p) => padsim_scenario::load(p)?.spec,
+        None => padsim_scenario::default_scenario().spec,
+    })
 }
 
 /// Run `padsim run`: every run of the scenario in parallel (rayon across runs), then the

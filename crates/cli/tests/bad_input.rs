@@ -184,16 +184,12 @@ fn synth_then_psd_round_trip_and_bad_signal_files() {
 fn a_cause_is_printed_once() {
     // The ground synthesis refuses a stream whose Nyquist frequency is below its f_min: the
     // one-line error names the parameter once, not once per level of the error chain.
-    let e = error_of(&[
-        "run",
-        "--design",
-        "bare-floor",
-        "--duration-s",
-        "700",
-        "--warmup-s",
-        "100",
-        "--ground-rate-hz",
-        "1e-7",
-    ]);
+    let f = tmp("slow-ground.toml");
+    std::fs::write(
+        &f,
+        "[run]\nduration_s = 700.0\nwarmup_s = 100.0\nground_rate_hz = 1e-7\n\n[platform]\nname = \"bare-floor\"\n",
+    )
+    .unwrap();
+    let e = error_of(&["run", f.to_str().unwrap()]);
     assert_eq!(e.matches("f_min_hz").count(), 1, "{e}");
 }
