@@ -341,6 +341,36 @@ pub(crate) fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, Dynamic
     Ok(schur.complex_eigenvalues().iter().copied().collect())
 }
 
+/// Roots of the polynomial `p` (coefficients in descending powers, `p[0] ≠ 0`), as the
+/// eigenvalues of its companion matrix. A characteristic polynomial's roots are the poles of
+/// any realisation of it, so this is the independent reference for [`poles`] of a diagram whose
+/// loop has a closed-form characteristic polynomial.
+///
+/// # Errors
+/// An empty `p`, `p[0] = 0` or non-finite coefficients; the Schur iteration did not converge.
+pub fn polynomial_roots(p: &[f64]) -> Result<Vec<Complex<f64>>, DynamicsError> {
+    if p.is_empty() || p[0] == 0.0 || p.iter().any(|c| !c.is_finite()) {
+        return Err(DynamicsError::Numerical {
+            what: "polynomial roots".into(),
+            reason: format!(
+                "the coefficients must be finite with a non-zero leading one, got {p:?}"
+            ),
+        });
+    }
+    let n = p.len() - 1;
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    let mut comp = DMatrix::zeros(n, n);
+    for j in 0..n {
+        comp[(0, j)] = -p[j + 1] / p[0];
+    }
+    for i in 1..n {
+        comp[(i, i - 1)] = 1.0;
+    }
+    eigenvalues(&comp)
+}
+
 /// Whether every pole has a negative real part (asymptotic stability).
 ///
 /// # Errors

@@ -14,9 +14,9 @@
 //!   records chosen outputs every k-th step, in memory, for tests and short runs;
 //!   [`NoObserver`] nothing).
 //! - [`analysis`]: [`linearize`] / [`linearize_simulator`] about an [`OperatingPoint`],
-//!   [`poles`], [`is_stable`], [`frequency_response`], [`mean_square_through`] and
-//!   [`rms_through`] (PSD integrals through |H|²), [`white_noise_variance`] (the Lyapunov
-//!   cross-check).
+//!   [`poles`], [`is_stable`], [`polynomial_roots`], [`frequency_response`],
+//!   [`mean_square_through`] and [`rms_through`] (PSD integrals through |H|²),
+//!   [`white_noise_variance`] (the Lyapunov cross-check).
 //! - [`DynamicsError`]: one enum for every error, naming the block, port, parameter, option or
 //!   computation concerned.
 //!
@@ -50,7 +50,7 @@ mod stream;
 
 pub use analysis::{
     OperatingPoint, frequency_response, is_stable, linearize, linearize_simulator,
-    mean_square_through, poles, rms_through, white_noise_variance,
+    mean_square_through, poles, polynomial_roots, rms_through, white_noise_variance,
 };
 pub use block::{Block, Ctx, LinearModel, Outputs, PortSpec, SampleStream, StreamWindow};
 pub use blocks::{Disturbance, NoiseProcess};

@@ -10,7 +10,7 @@ use padsim_dynamics::blocks::{
 use padsim_dynamics::{
     Block, Complex, Diagram, DiagramBuilder, DynamicsError, Integrator, LinearModel,
     OperatingPoint, Recorder, SimConfig, SimOptions, Simulator, frequency_response, is_stable,
-    linearize, mean_square_through, poles, white_noise_variance,
+    linearize, mean_square_through, poles, polynomial_roots, white_noise_variance,
 };
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
@@ -183,6 +183,33 @@ fn closed_loop_response_poles_and_stability() {
         frequency_response(&m, 1, 0, 1.0),
         Err(DynamicsError::InvalidOption { .. })
     ));
+}
+
+#[test]
+fn polynomial_roots_are_the_known_roots_and_bad_polynomials_are_refused() {
+    // 2(s + 1)(s − 3)(s² + 2s + 5) = 2s⁴ − 4s² − 32s − 30: roots −1, 3, −1 ± 2j.
+    let r = polynomial_roots(&[2.0, 0.0, -4.0, -32.0, -30.0]).unwrap();
+    let want = [
+        Complex::new(-1.0, -2.0),
+        Complex::new(-1.0, 0.0),
+        Complex::new(-1.0, 2.0),
+        Complex::new(3.0, 0.0),
+    ];
+    assert_eq!(r.len(), 4);
+    for w in &want {
+        let nearest = r
+            .iter()
+            .map(|z| (z - w).norm())
+            .fold(f64::INFINITY, f64::min);
+        assert!(nearest < 1e-9, "{w} not among {r:?}");
+    }
+    assert!(polynomial_roots(&[4.0]).unwrap().is_empty());
+    for bad in [&[][..], &[0.0, 1.0], &[1.0, f64::NAN]] {
+        assert!(matches!(
+            polynomial_roots(bad),
+            Err(DynamicsError::Numerical { .. })
+        ));
+    }
 }
 
 fn sinc2(x: f64) -> f64 {

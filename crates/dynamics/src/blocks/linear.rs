@@ -488,22 +488,6 @@ lti_block_impl!(FirstOrderLag);
 // ---------------------------------------------------------------------------------------------
 // Transfer functions.
 
-/// Roots of the polynomial `p` (descending powers, `p[0] ≠ 0`), as companion-matrix eigenvalues.
-fn poly_roots(p: &[f64]) -> Result<Vec<Complex<f64>>, DynamicsError> {
-    let n = p.len() - 1;
-    if n == 0 {
-        return Ok(Vec::new());
-    }
-    let mut comp = DMatrix::zeros(n, n);
-    for j in 0..n {
-        comp[(0, j)] = -p[j + 1] / p[0];
-    }
-    for i in 1..n {
-        comp[(i, i - 1)] = 1.0;
-    }
-    crate::analysis::eigenvalues(&comp)
-}
-
 /// Monic polynomial (descending) with the given roots (conjugate-symmetric set; real parts kept).
 fn poly_from_roots(roots: &[Complex<f64>]) -> Vec<f64> {
     let mut c = vec![Complex::new(1.0, 0.0)];
@@ -618,8 +602,8 @@ impl TransferFunction {
             return Self::realise(vec![0.0], vec![1.0]);
         }
         let lead = num[0] / den[0];
-        let mut zeros = poly_roots(&num)?;
-        let mut poles = poly_roots(&den)?;
+        let mut zeros = crate::analysis::polynomial_roots(&num)?;
+        let mut poles = crate::analysis::polynomial_roots(&den)?;
         if cancel_common(&mut zeros, &mut poles) > 0 {
             let n: Vec<f64> = poly_from_roots(&zeros)
                 .into_iter()
