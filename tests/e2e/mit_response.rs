@@ -4,7 +4,7 @@
 
 use padsim_dynamics::{Integrator, NoObserver, SimOptions, frequency_response, linearize, poles};
 use padsim_platforms::blocks::catmull_rom_spectrum;
-use padsim_platforms::frame::{ARCSEC_RAD, TILT_X, TILT_Y};
+use padsim_platforms::frame::{ARCSEC_RAD, NOTE_SITE_LATITUDE_DEG, TILT_X, TILT_Y};
 use padsim_platforms::{
     ATTITUDE_OUTPUT, Design, GROUND_ATTITUDE_INPUT, GROUND_BLOCK, GroundEntry, MitLevelVialParams,
     SignalStream,
@@ -32,7 +32,7 @@ fn simulated_gain(p: &MitLevelVialParams, axis: usize, f_hz: f64) -> (f64, f64) 
     let steps_per_period = (period / 0.05).round();
     let h = period / steps_per_period;
     let pd = Design::MitLevelVial(p.clone())
-        .build(GroundEntry::Stream)
+        .build(GroundEntry::Stream, NOTE_SITE_LATITUDE_DEG.to_radians())
         .unwrap()
         .build()
         .unwrap();
@@ -75,7 +75,7 @@ fn simulated_gain(p: &MitLevelVialParams, axis: usize, f_hz: f64) -> (f64, f64) 
 fn simulated_delta_over_theta_equals_linear_analysis_to_the_integration_error() {
     let p = MitLevelVialParams::default();
     let pd = Design::MitLevelVial(p.clone())
-        .build(GroundEntry::Exported)
+        .build(GroundEntry::Exported, NOTE_SITE_LATITUDE_DEG.to_radians())
         .unwrap()
         .build()
         .unwrap();

@@ -2,7 +2,7 @@
 //! push from tilt, so the platform moves more than its base.
 
 use padsim_dynamics::{Integrator, SimOptions};
-use padsim_platforms::frame::ARCSEC_RAD;
+use padsim_platforms::frame::{ARCSEC_RAD, NOTE_SITE_LATITUDE_DEG};
 use padsim_platforms::{
     ATTITUDE_OUTPUT, Design, GROUND_BLOCK, GroundEntry, MitLevelVialParams, WalkerTransient,
 };
@@ -10,7 +10,7 @@ use padsim_platforms::{
 /// δx(t) of the MIT platform under the transient, sampled every step (0.05 s) for 600 s.
 fn delta_x(w: &WalkerTransient) -> Vec<f64> {
     let pd = Design::MitLevelVial(MitLevelVialParams::default().clone())
-        .build(GroundEntry::Stream)
+        .build(GroundEntry::Stream, NOTE_SITE_LATITUDE_DEG.to_radians())
         .unwrap()
         .build()
         .unwrap();

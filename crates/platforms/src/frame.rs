@@ -46,6 +46,9 @@
 //! tilt about north picks up the full 15.04 deg/hr per radian (7.29e-5 (deg/hr)/arcsec), the
 //! note's worst case (eq. 7).
 
+/// Latitude of the note's test station (deg, north): Cambridge, Mass. (the NASA Electronics
+/// Research Center's Kendall Square laboratory), 42.4° N. The default site's latitude.
+pub const NOTE_SITE_LATITUDE_DEG: f64 = 42.4;
 /// Standard gravity (m/s²).
 pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
 /// Earth's rotation rate relative to inertial space, ω_E (rad/s; 15.041 deg/hr).

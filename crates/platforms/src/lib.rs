@@ -29,7 +29,8 @@
 //! use padsim_dynamics::{SimOptions, NoObserver};
 //!
 //! // The MIT platform, its ground tilted by a 1-arcsec sine about north at 1 cycle/min.
-//! let pb = Design::named("mit-level-vial")?.build(GroundEntry::Stream)?;
+//! let latitude = frame::NOTE_SITE_LATITUDE_DEG.to_radians();
+//! let pb = Design::named("mit-level-vial")?.build(GroundEntry::Stream, latitude)?;
 //! let platform = pb.build()?;
 //! let mut sim = platform.simulator(SimOptions { step_s: 0.1, ..Default::default() })?;
 //! let stream = SignalStream::sine(10.0, frame::TILT_X, frame::ARCSEC_RAD, 1.0 / 60.0)?;
@@ -49,7 +50,9 @@ pub mod stage;
 mod stream;
 pub mod transient;
 
-pub use blocks::{GroundInputs, GroundSource, LevelingDrive, LevelingServo, SpecificForce};
+pub use blocks::{
+    CaseAxes, GroundInputs, GroundSource, LevelingDrive, LevelingServo, SpecificForce,
+};
 pub use designs::{BareFloorParams, Design, LeadLagParams, MitLevelVialParams};
 pub use ground::GroundStream;
 pub use stage::{

@@ -9,6 +9,7 @@
 //! diagram ([`GroundEntry::Exported`]: the ground and every disturbance are exported inputs), so
 //! "simulated" and "predicted" always describe the same diagram.
 
+use padsim_dynamics::blocks::Gain;
 use padsim_dynamics::{
     BlockId, Diagram, DiagramBuilder, Disturbance, OperatingPoint, SimOptions, Simulator,
 };
@@ -25,6 +26,9 @@ use crate::frame::STANDARD_GRAVITY_M_S2;
 pub const GROUND_BLOCK: &str = "ground";
 /// Name of the block computing the specific force at the instrument (top stage).
 pub const SPECIFIC_FORCE_BLOCK: &str = "specific_force";
+/// Name of the pass-through block that hands the [`GRAVITY_INPUT`] constant to every
+/// specific-force block of a diagram (an exported input feeds one port only).
+pub const GRAVITY_BLOCK: &str = "gravity";
 /// Exported input (in [`GroundEntry::Exported`] diagrams): ground acceleration (3, m/s²).
 pub const GROUND_ACCEL_INPUT: &str = "ground_accel";
 /// Exported input: ground attitude (3, rad).
@@ -117,6 +121,9 @@ pub struct PlatformBuild {
     pub design: &'static str,
     /// How the ground and the disturbances enter.
     pub entry: GroundEntry,
+    /// The site's geodetic latitude (rad, north positive): where the Earth's rate points, for
+    /// the stages whose control gyros sense it (and for the instrument).
+    pub latitude_rad: f64,
     /// The motion of the top stage (what the instrument rides on).
     pub top: Motion,
     /// Constant exported inputs and their values.
@@ -128,22 +135,28 @@ pub struct PlatformBuild {
     /// process (their ports stay driven, their share is zero) — for a noise budget's runs with
     /// one source on.
     pub only: Option<Vec<String>>,
-    specific_force: Option<PortRef>,
+    /// The [`GRAVITY_BLOCK`], once a specific force needs it.
+    gravity: Option<BlockId>,
+    /// The top stage's specific force, once asked for, and the motion it was made for.
+    specific_force: Option<(Motion, PortRef)>,
 }
 
 impl PlatformBuild {
-    /// A new build holding only the ground stage (see [`ground_stage`]); `top` is the ground.
-    pub fn on_ground(design: &'static str, entry: GroundEntry) -> Self {
+    /// A new build holding only the ground stage (see [`ground_stage`]) of a site at latitude
+    /// `latitude_rad`; `top` is the ground.
+    pub fn on_ground(design: &'static str, entry: GroundEntry, latitude_rad: f64) -> Self {
         let mut builder = DiagramBuilder::new();
         let top = ground_stage(&mut builder, entry);
         PlatformBuild {
             builder,
             design,
             entry,
+            latitude_rad,
             top,
             constants: Vec::new(),
             disturbances: Vec::new(),
             only: None,
+            gravity: None,
             specific_force: None,
         }
     }
@@ -205,37 +218,64 @@ impl PlatformBuild {
         id
     }
 
-    /// The specific force on the top stage, in its frame (3, m/s²): a [`SpecificForce`] block
-    /// on [`PlatformBuild::top`], added on first use.
-    pub fn top_specific_force(&mut self) -> PortRef {
-        if let Some(p) = self.specific_force {
-            return p;
-        }
-        let top = self.top;
-        let f = self.builder.add(SPECIFIC_FORCE_BLOCK, SpecificForce);
+    /// The specific force on `body`, in its frame (3, m/s²): a new [`SpecificForce`] block
+    /// `name` on `body`'s attitude and acceleration, gravity from the [`GRAVITY_BLOCK`] (fed
+    /// by the constant [`GRAVITY_INPUT`] = g, both added on first use). For the sensors a
+    /// stage carries (its control accelerometers, its gyros' g-sensitivity); the instrument's
+    /// is [`PlatformBuild::top_specific_force`].
+    pub fn specific_force_of(&mut self, name: &str, body: Motion) -> PortRef {
+        let gravity = match self.gravity {
+            Some(g) => g,
+            None => {
+                let g = self.builder.add(
+                    GRAVITY_BLOCK,
+                    Gain::new(1.0).expect("a unit gain is finite"),
+                );
+                self.feed_constant(GRAVITY_INPUT, vec![STANDARD_GRAVITY_M_S2], g, "u");
+                self.gravity = Some(g);
+                g
+            }
+        };
+        let f = self.builder.add(name, SpecificForce);
         self.builder.connect(
-            top.attitude.block,
-            top.attitude.port,
+            body.attitude.block,
+            body.attitude.port,
             f,
             specific_force_ports::ATTITUDE,
         );
         self.builder.connect(
-            top.accel.block,
-            top.accel.port,
+            body.accel.block,
+            body.accel.port,
             f,
             specific_force_ports::ACCEL,
         );
-        self.feed_constant(
-            GRAVITY_INPUT,
-            vec![STANDARD_GRAVITY_M_S2],
-            f,
-            specific_force_ports::GRAVITY,
-        );
-        let p = PortRef {
+        self.builder
+            .connect(gravity, "y", f, specific_force_ports::GRAVITY);
+        PortRef {
             block: f,
             port: specific_force_ports::FORCE,
-        };
-        self.specific_force = Some(p);
+        }
+    }
+
+    /// The specific force on the top stage, in its frame (3, m/s²): the block
+    /// [`SPECIFIC_FORCE_BLOCK`] ([`PlatformBuild::specific_force_of`] on [`PlatformBuild::top`]),
+    /// added on first use.
+    ///
+    /// # Panics
+    /// If called again after `top` changed: a stage that needs the specific force on what it
+    /// carries uses [`PlatformBuild::specific_force_of`]; this one is for the instrument and
+    /// [`PlatformBuild::export_top`], after the last stage.
+    pub fn top_specific_force(&mut self) -> PortRef {
+        if let Some((body, p)) = self.specific_force {
+            assert_eq!(
+                body, self.top,
+                "top_specific_force called before the top stage was set"
+            );
+            return p;
+        }
+        let top = self.top;
+        let p = self.specific_force_of(SPECIFIC_FORCE_BLOCK, top);
+        self.specific_force = Some((top, p));
         p
     }
 

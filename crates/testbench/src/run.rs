@@ -34,10 +34,11 @@ pub fn build_diagram(
     spec: &RunSpec,
     entry: GroundEntry,
 ) -> Result<PlatformDiagram, TestbenchError> {
-    let mut pb = spec.platform.build_only(entry, spec.only_sources())?;
-    spec.instrument
-        .def()
-        .add(&mut pb, spec.site.latitude_deg.to_radians())?;
+    let latitude_rad = spec.site.latitude_deg.to_radians();
+    let mut pb = spec
+        .platform
+        .build_only(entry, latitude_rad, spec.only_sources())?;
+    spec.instrument.def().add(&mut pb, latitude_rad)?;
     Ok(pb.build()?)
 }
 

@@ -174,7 +174,8 @@ pub struct SiteSpec {
     /// test station (Section III: eq. 71 on the three accelerations, the Figure 22
     /// reconstruction on both tilts and the azimuth).
     pub name: String,
-    /// Geodetic latitude (deg, north positive), in [−90, 90]. Default 42.4 (Cambridge, Mass.).
+    /// Geodetic latitude (deg, north positive), in [−90, 90]. Default 42.4 (Cambridge, Mass.:
+    /// `padsim_platforms::frame::NOTE_SITE_LATITUDE_DEG`).
     pub latitude_deg: f64,
     /// Per-channel overrides (default none).
     pub channels: ChannelOverrides,
@@ -184,7 +185,7 @@ impl Default for SiteSpec {
     fn default() -> Self {
         SiteSpec {
             name: "reference".to_string(),
-            latitude_deg: 42.4,
+            latitude_deg: padsim_platforms::frame::NOTE_SITE_LATITUDE_DEG,
             channels: ChannelOverrides::default(),
         }
     }

@@ -271,7 +271,7 @@ impl DesignDef for MitLevelVialParams {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::frame::STANDARD_GRAVITY_M_S2;
+    use crate::frame::{NOTE_SITE_LATITUDE_DEG, STANDARD_GRAVITY_M_S2};
     use crate::stage::{ATTITUDE_OUTPUT, GROUND_ATTITUDE_INPUT, GROUND_RATE_INPUT, GroundEntry};
     use crate::{Design, GROUND_ACCEL_INPUT};
     use padsim_dynamics::{frequency_response, linearize, poles};
@@ -280,7 +280,7 @@ mod tests {
         p: &MitLevelVialParams,
         entry: GroundEntry,
     ) -> Result<PlatformBuild, PlatformError> {
-        Design::MitLevelVial(p.clone()).build(entry)
+        Design::MitLevelVial(p.clone()).build(entry, NOTE_SITE_LATITUDE_DEG.to_radians())
     }
 
     /// The design built without [`MitLevelVialParams::validate`] (the sensors still check theirs).
@@ -288,7 +288,7 @@ mod tests {
         p: &MitLevelVialParams,
         entry: GroundEntry,
     ) -> Result<PlatformBuild, PlatformError> {
-        let mut pb = PlatformBuild::on_ground(NAME, entry);
+        let mut pb = PlatformBuild::on_ground(NAME, entry, NOTE_SITE_LATITUDE_DEG.to_radians());
         let base = pb.top;
         pb.top = build_stage(p, &mut pb, base)?;
         pb.export_top();
@@ -512,7 +512,7 @@ mod tests {
         p.vial.time_constant_s = -1.0;
         assert!(
             Design::MitLevelVial(p)
-                .build(GroundEntry::Stream)
+                .build(GroundEntry::Stream, NOTE_SITE_LATITUDE_DEG.to_radians())
                 .unwrap_err()
                 .to_string()
                 .contains("time_constant_s")

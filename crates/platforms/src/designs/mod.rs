@@ -45,22 +45,42 @@ impl Design {
         self.def().is_linear()
     }
 
-    /// Validate and build the design's diagram (without an instrument): the ground stage, the
-    /// design's stages on it, and the top stage's standard outputs exported
-    /// ([`PlatformBuild::export_top`]); the ground and the disturbances enter as `entry`.
-    pub fn build(&self, entry: GroundEntry) -> Result<PlatformBuild, PlatformError> {
-        self.build_only(entry, None)
+    /// Validate and build the design's diagram (without an instrument) for a site at latitude
+    /// `latitude_rad` (rad, in [−π/2, π/2]): the ground stage, the design's stages on it, and
+    /// the top stage's standard outputs exported ([`PlatformBuild::export_top`]); the ground
+    /// and the disturbances enter as `entry`.
+    ///
+    /// # Errors
+    /// A bad parameter or latitude, naming it; a sensor's rejection of its parameters.
+    pub fn build(
+        &self,
+        entry: GroundEntry,
+        latitude_rad: f64,
+    ) -> Result<PlatformBuild, PlatformError> {
+        self.build_only(entry, latitude_rad, None)
     }
 
     /// [`Design::build`] with only the disturbances named in `only` active
     /// ([`PlatformBuild::only`]; `None`: all).
+    ///
+    /// # Errors
+    /// As [`Design::build`].
     pub fn build_only(
         &self,
         entry: GroundEntry,
+        latitude_rad: f64,
         only: Option<&[String]>,
     ) -> Result<PlatformBuild, PlatformError> {
         self.validate()?;
-        let mut pb = PlatformBuild::on_ground(self.name(), entry);
+        let half_pi = std::f64::consts::FRAC_PI_2;
+        if !(latitude_rad.is_finite() && (-half_pi..=half_pi).contains(&latitude_rad)) {
+            return Err(PlatformError::InvalidParameter {
+                design: self.name(),
+                param: "latitude_rad".into(),
+                reason: format!("must be in [-π/2, π/2] (rad), got {latitude_rad}"),
+            });
+        }
+        let mut pb = PlatformBuild::on_ground(self.name(), entry, latitude_rad);
         pb.only = only.map(<[String]>::to_vec);
         let base = pb.top;
         pb.top = self.def().build(&mut pb, base)?;
