@@ -8,7 +8,9 @@ mod e2e {
     pub mod budget;
     pub mod drift_test;
     pub mod mit_response;
+    pub mod pendulum_controlled;
     pub mod scenarios;
+    pub mod sine_response;
     pub mod spec_and_determinism;
     pub mod threshold;
     pub mod walker;

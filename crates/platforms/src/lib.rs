@@ -53,7 +53,9 @@ pub mod transient;
 pub use blocks::{
     CaseAxes, GroundInputs, GroundSource, LevelingDrive, LevelingServo, SpecificForce,
 };
-pub use designs::{BareFloorParams, Design, LeadLagParams, MitLevelVialParams};
+pub use designs::{
+    BareFloorParams, Design, LeadLagParams, MitLevelVialParams, PendulumControlledParams,
+};
 pub use ground::GroundStream;
 pub use stage::{
     ATTITUDE_OUTPUT, DesignDef, GRAVITY_INPUT, GROUND_ACCEL_INPUT, GROUND_ATTITUDE_INPUT,

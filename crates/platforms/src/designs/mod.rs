@@ -6,12 +6,14 @@
 
 pub mod bare_floor;
 pub mod mit_level_vial;
+pub mod pendulum_controlled;
 
 use crate::PlatformError;
 use crate::stage::{DesignDef, GroundEntry, PlatformBuild};
 
 pub use bare_floor::BareFloorParams;
 pub use mit_level_vial::{LeadLagParams, MitLevelVialParams};
+pub use pendulum_controlled::PendulumControlledParams;
 
 crate::registry! {
     /// A platform design, named in kebab-case, with its parameters. Serialised as
@@ -20,6 +22,7 @@ crate::registry! {
     pub enum Design: DesignDef, "platform design" {
         "mit-level-vial" => MitLevelVial(MitLevelVialParams), "level vial → (network) → torque motor → platform on each leveling axis (the note's Figures 4–6, eqs. 1–3)";
         "bare-floor" => BareFloor(BareFloorParams), "the instrument bolted to the ground (no platform)";
+        "pendulum-controlled" => PendulumControlled(PendulumControlledParams), "a damped pendulum hanging from the platform → torque motor → platform on each leveling axis, no compensation (the note's Figure 13)";
     }
 }
 
