@@ -54,7 +54,8 @@ pub use blocks::{
     CaseAxes, GroundInputs, GroundSource, LevelingDrive, LevelingServo, SpecificForce,
 };
 pub use designs::{
-    BareFloorParams, Design, LeadLagParams, MitLevelVialParams, PendulumControlledParams,
+    BareFloorParams, Design, LeadLagParams, MitLevelVialParams, NortronicsBlendParams,
+    PendulumControlledParams,
 };
 pub use ground::GroundStream;
 pub use stage::{

@@ -33,6 +33,9 @@ macro_rules! registry {
         }
     ) => {
         $(#[$meta])*
+        // The variants are parameter structs, built once per run and never in a hot path: a
+        // large one (a design carrying whole sensor parameter sets) costs nothing worth a Box.
+        #[allow(clippy::large_enum_variant)]
         #[derive(Clone, Debug, PartialEq)]
         $vis enum $Enum {
             $(

@@ -6,6 +6,7 @@
 
 pub mod bare_floor;
 pub mod mit_level_vial;
+pub mod nortronics_blend;
 pub mod pendulum_controlled;
 
 use crate::PlatformError;
@@ -13,6 +14,7 @@ use crate::stage::{DesignDef, GroundEntry, PlatformBuild};
 
 pub use bare_floor::BareFloorParams;
 pub use mit_level_vial::{LeadLagParams, MitLevelVialParams};
+pub use nortronics_blend::NortronicsBlendParams;
 pub use pendulum_controlled::PendulumControlledParams;
 
 crate::registry! {
@@ -22,6 +24,7 @@ crate::registry! {
     pub enum Design: DesignDef, "platform design" {
         "mit-level-vial" => MitLevelVial(MitLevelVialParams), "level vial → (network) → torque motor → platform on each leveling axis (the note's Figures 4–6, eqs. 1–3)";
         "bare-floor" => BareFloor(BareFloorParams), "the instrument bolted to the ground (no platform)";
+        "nortronics-blend" => NortronicsBlend(NortronicsBlendParams), "gyro above a 0.0015-Hz transition, accelerometer below it with an integrating loop for the gyro's drift, lead-compensated gyro loop, on each leveling axis (the note's Figures 10-11)";
         "pendulum-controlled" => PendulumControlled(PendulumControlledParams), "a damped pendulum hanging from the platform → torque motor → platform on each leveling axis, no compensation (the note's Figure 13)";
     }
 }
