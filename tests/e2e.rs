@@ -8,6 +8,7 @@ mod e2e {
     pub mod budget;
     pub mod drift_test;
     pub mod mit_response;
+    pub mod nortronics_blend;
     pub mod pendulum_controlled;
     pub mod scenarios;
     pub mod sine_response;

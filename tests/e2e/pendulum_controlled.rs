@@ -3,7 +3,7 @@
 //! the 0.5 %), and the linear analysis against the closed form of Figure 13's loop.
 
 use padsim_platforms::frame::{
-    ACCEL_X, ACCEL_Y, ARCSEC_RAD, STANDARD_GRAVITY_M_S2, TILT_X, TILT_Y,
+    ACCEL_X, ACCEL_Y, ARCSEC_RAD, NOTE_SITE_LATITUDE_DEG, STANDARD_GRAVITY_M_S2, TILT_X, TILT_Y,
 };
 use padsim_platforms::{Design, PendulumControlledParams};
 
@@ -13,7 +13,7 @@ use super::sine_response::{Linear, SineRun};
 fn simulated_responses_equal_linear_analysis_and_closed_form() {
     let p = PendulumControlledParams::default();
     let design = Design::PendulumControlled(p.clone());
-    let lin = Linear::new(&design);
+    let lin = Linear::new(&design, NOTE_SITE_LATITUDE_DEG);
     // A dozen frequencies over the design's band, log-spaced from 0.003 to 3 Hz, plus the
     // slow pair's natural frequency (0.0384 Hz) and the pendulum's (1 Hz).
     let mut freqs: Vec<f64> = (0..12)
@@ -45,6 +45,7 @@ fn simulated_responses_equal_linear_analysis_and_closed_form() {
                 settle_s: 100.0, // the slow pair decays as e^(−0.16 t): 16 time constants
                 measure_s: 100.0,
                 frame_rate_hz: 100.0,
+                latitude_deg: NOTE_SITE_LATITUDE_DEG,
             };
             let linear = lin.response(channel, axis, f);
             assert!(
@@ -55,7 +56,7 @@ fn simulated_responses_equal_linear_analysis_and_closed_form() {
                 // the sign of the pendulum's reading of the acceleration
                 assert!((linear * g - da * sign).norm() < 1e-9 * da.norm());
             }
-            let (sim, h) = run.simulated_gain(&design);
+            let (sim, h) = run.simulated_gain(&design, None);
             let tol = run.tolerance(lin.lambda_max, h);
             assert!(
                 tol < 0.005,

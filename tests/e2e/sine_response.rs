@@ -2,12 +2,13 @@
 //! one ground channel, projected over whole periods after the transient) and from the linear
 //! analysis of the same diagram, with the computed bound on what separates them.
 
+use nalgebra::{DMatrix, DVector};
 use padsim_dynamics::{
     Complex, Integrator, LinearModel, NoObserver, SignalView, SimOptions, frequency_response,
     linearize, poles,
 };
 use padsim_platforms::blocks::catmull_rom_spectrum;
-use padsim_platforms::frame::{ACCEL_Z, NOTE_SITE_LATITUDE_DEG, TILT_X};
+use padsim_platforms::frame::{ACCEL_Z, TILT_X};
 use padsim_platforms::{
     ATTITUDE_OUTPUT, Design, GROUND_ACCEL_INPUT, GROUND_ATTITUDE_INPUT, GROUND_BLOCK,
     GROUND_RATE_INPUT, GroundEntry, SignalStream,
@@ -22,7 +23,7 @@ fn offset(names: &[&str], size: impl Fn(&str) -> Option<usize>, name: &str) -> u
         .sum()
 }
 
-/// The linearised design (ground as exported inputs, at the note's site latitude).
+/// The linearised design (ground as exported inputs).
 pub struct Linear {
     model: LinearModel,
     accel: usize,
@@ -34,10 +35,10 @@ pub struct Linear {
 }
 
 impl Linear {
-    /// Linearise `design`.
-    pub fn new(design: &Design) -> Linear {
+    /// Linearise `design` at latitude `latitude_deg`.
+    pub fn new(design: &Design, latitude_deg: f64) -> Linear {
         let pd = design
-            .build(GroundEntry::Exported, NOTE_SITE_LATITUDE_DEG.to_radians())
+            .build(GroundEntry::Exported, latitude_deg.to_radians())
             .unwrap()
             .build()
             .unwrap();
@@ -58,22 +59,53 @@ impl Linear {
         }
     }
 
+    /// The input columns of ground channel `channel`: its value's, and its rate's (tilts).
+    fn columns(&self, channel: usize) -> (usize, Option<usize>) {
+        if channel <= ACCEL_Z {
+            (self.accel + channel, None)
+        } else {
+            let k = channel - TILT_X;
+            (self.attitude + k, Some(self.rate + k))
+        }
+    }
+
+    /// The state at t = 0 of the steady response to `amplitude·cos(2πf t)` on `channel` (its
+    /// rate with it, for a tilt): `Re((jωI − A)⁻¹ b)`, with `b = B_value + jω·B_rate` — so
+    /// that a run started there has no transient (the linearisation's state is the
+    /// simulator's flat continuous state; the operating point must be an equilibrium).
+    pub fn steady_state_start(&self, channel: usize, amplitude: f64, f_hz: f64) -> Vec<f64> {
+        let a = &self.model.a;
+        let n = a.nrows();
+        let w = 2.0 * std::f64::consts::PI * f_hz;
+        let m = DMatrix::<Complex<f64>>::from_fn(n, n, |i, j| {
+            Complex::new(-a[(i, j)], if i == j { w } else { 0.0 })
+        });
+        let (value, rate) = self.columns(channel);
+        let b = DVector::<Complex<f64>>::from_fn(n, |i, _| {
+            let r = rate.map_or(0.0, |c| self.model.b[(i, c)]);
+            Complex::new(self.model.b[(i, value)], w * r) * amplitude
+        });
+        let x = m.lu().solve(&b).expect("jω is not a pole");
+        x.iter().map(|z| z.re).collect()
+    }
+
     /// δ on `axis` (0 about north, 1 about east) per unit of ground channel `channel` (in the
     /// `frame` channel order) at `f_hz`; a tilt enters with its rate (`H_attitude + s·H_rate`).
     pub fn response(&self, channel: usize, axis: usize, f_hz: f64) -> Complex<f64> {
         let out = self.delta + axis;
-        if channel <= ACCEL_Z {
-            frequency_response(&self.model, self.accel + channel, out, f_hz).unwrap()
-        } else {
-            let k = channel - TILT_X;
-            let s = Complex::new(0.0, 2.0 * std::f64::consts::PI * f_hz);
-            frequency_response(&self.model, self.attitude + k, out, f_hz).unwrap()
-                + s * frequency_response(&self.model, self.rate + k, out, f_hz).unwrap()
+        let s = Complex::new(0.0, 2.0 * std::f64::consts::PI * f_hz);
+        let (value, rate) = self.columns(channel);
+        let h = frequency_response(&self.model, value, out, f_hz).unwrap();
+        match rate {
+            Some(r) => h + s * frequency_response(&self.model, r, out, f_hz).unwrap(),
+            None => h,
         }
     }
 }
 
-/// A sine on one ground channel, and how to run it.
+/// A sinusoid `amplitude·cos(2πf t)` on one ground channel, and how to run it. (A cosine: the
+/// stream's first interpolation interval repeats frame 0 for the missing frame −1, which
+/// matches a cosine's to second order in `2πf/rate`, a sine's only to first.)
 pub struct SineRun {
     /// Ground channel (`frame` order).
     pub channel: usize,
@@ -91,17 +123,20 @@ pub struct SineRun {
     pub measure_s: f64,
     /// Frame rate of the ground stream playing the sine (Hz).
     pub frame_rate_hz: f64,
+    /// The site's latitude (deg).
+    pub latitude_deg: f64,
 }
 
 impl SineRun {
     /// Simulate and return |δ|/amplitude over whole periods (projection on sin and cos, a
-    /// rectangle rule over whole periods, exact for sinusoids) and the step used.
-    pub fn simulated_gain(&self, design: &Design) -> (f64, f64) {
+    /// rectangle rule over whole periods, exact for sinusoids) and the step used. With
+    /// `start`, the run starts from that state (e.g. [`Linear::steady_state_start`]).
+    pub fn simulated_gain(&self, design: &Design, start: Option<&[f64]>) -> (f64, f64) {
         let period = 1.0 / self.f_hz;
         let steps_per_period = (period / self.step_near_s).round().max(1.0);
         let h = period / steps_per_period;
         let pd = design
-            .build(GroundEntry::Stream, NOTE_SITE_LATITUDE_DEG.to_radians())
+            .build(GroundEntry::Stream, self.latitude_deg.to_radians())
             .unwrap()
             .build()
             .unwrap();
@@ -112,9 +147,17 @@ impl SineRun {
             t0_s: 0.0,
         };
         let mut sim = pd.simulator(opts).unwrap();
-        let stream =
-            SignalStream::sine(self.frame_rate_hz, self.channel, self.amplitude, self.f_hz)
-                .unwrap();
+        if let Some(x) = start {
+            sim.set_state(x).unwrap();
+        }
+        let (channel, amplitude, w) = (
+            self.channel,
+            self.amplitude,
+            2.0 * std::f64::consts::PI * self.f_hz,
+        );
+        let stream = SignalStream::new(self.frame_rate_hz, move |t, fr| {
+            fr[channel] = amplitude * (w * t).cos()
+        });
         sim.attach_stream(GROUND_BLOCK, Box::new(stream)).unwrap();
         let settle_periods = (self.settle_s / period).ceil();
         sim.run_steps((settle_periods * steps_per_period) as u64, &mut NoObserver)

@@ -420,7 +420,8 @@ impl Block for LevelingDrive {
 /// One leveling axis's servo: loop gain and optional network G(s), torque motor and the
 /// platform's drive (Figures 4–5).
 ///
-/// - Input: `indicated_tilt` (1, rad), the level vial's output `v`.
+/// - Input: `indicated_tilt` (1, rad), the sensor signal `v` the torque motor acts on: a level
+///   vial's or a pendulum's reading, or a control gyro's lead-compensated float angle.
 /// - Outputs: `angle` (1, rad) φ, the platform's angle relative to the ground (the note's φ,
 ///   Figure 4); `rate` (1, rad/s) φ̇.
 /// - State: `(φ, φ̇)`, and the network's lag state `x` when there is a network.

@@ -5,7 +5,10 @@
 //! - [`Design`] ([`designs`]): the one registry of designs — each a kebab-case name, a strict
 //!   serde parameter struct implementing [`DesignDef`] (validation, stages, linearity) in its
 //!   own file, and a one-line description; `mit-level-vial` ([`MitLevelVialParams`], the note's
-//!   Figures 4–6 and eqs. 1–3) and `bare-floor` ([`BareFloorParams`]). The [`registry!`] macro
+//!   Figures 4–6 and eqs. 1–3), `nortronics-blend` ([`NortronicsBlendParams`], Figures 10–11:
+//!   gyro above a 0.0015-Hz transition, accelerometer below it), `pendulum-controlled`
+//!   ([`PendulumControlledParams`], Figure 13) and `bare-floor` ([`BareFloorParams`]). Each is
+//!   built at the site's latitude ([`PlatformBuild::latitude_rad`]). The [`registry!`] macro
 //!   makes such a registry from a list of rows (testbench uses it for instruments and
 //!   procedures).
 //! - [`stage`]: the assembly contract. A design is a stack of stages on the ground; each stage
@@ -18,7 +21,10 @@
 //! - Blocks ([`blocks`]): [`GroundSource`] / [`GroundInputs`] (the ground, with its angular
 //!   rate), [`SpecificForce`] (what a sensor on a body feels), [`LevelingDrive`] (a platform on
 //!   a two-axis drive over its base), [`LevelingServo`] (torque motor, network G(s) and drive of
-//!   one leveling axis); the level vial is `padsim_sensors::LevelVial`.
+//!   one leveling axis), [`CaseAxes`] (a platform's motion in a gyro's case axes, Earth rate
+//!   included: the gyro under test's and the control gyros'); the sensors are
+//!   `padsim_sensors` blocks (`LevelVial`, `DampedPendulum`, `RateIntegratingGyro`,
+//!   `ForceRebalanceAccel`).
 //! - [`GroundStream`] (over `padsim_ground::GroundSynth`) and [`SignalStream`] (deterministic
 //!   test signals, [`WalkerTransient`]) are the `SampleStream`s attached to the ground block.
 //! - [`frame`]: the axis, sign and unit conventions (x north, y east, z down) and the
