@@ -81,8 +81,12 @@ const CASES: &[(&str, &str, &[&str])] = &[
     ),
     (
         "unknown_design.toml",
-        "2:8: platform.name: unknown name `mit-level-vail`, expected `mit-level-vial` or `bare-floor`",
-        &["; did you mean `mit-level-vial`?"],
+        "2:8: platform.name: unknown name `mit-level-vail`",
+        &[
+            "`mit-level-vial`",
+            "`bare-floor`",
+            "; did you mean `mit-level-vial`?",
+        ],
     ),
     (
         "unknown_compare.toml",
@@ -186,6 +190,24 @@ const CASES: &[(&str, &str, &[&str])] = &[
         "unstable_loop_gain.toml",
         "4:1: platform.params.loop_gain_per_s: design `mit-level-vial`: parameter `loop_gain_per_s` 5 1/s makes the loop unstable",
         &["must be < 0.433333 1/s"],
+    ),
+    (
+        "unstable_pendulum_gain.toml",
+        "4:1: platform.params.loop_gain_per_s: design `pendulum-controlled`: parameter `loop_gain_per_s` 8 1/s makes the loop unstable",
+        &[
+            "poles 0.0415+1.5769i, 0.0415-1.5769i 1/s",
+            "must be < 6.299978 1/s",
+        ],
+    ),
+    (
+        "transition_above_gyro_bandwidth.toml",
+        "4:1: platform.params.transition_freq_hz: design `nortronics-blend`: parameter `transition_freq_hz` 3 Hz is not below the gyro loop's bandwidth",
+        &["servo_bandwidth_hz = 2 Hz"],
+    ),
+    (
+        "misspelt_control_gyro_key.toml",
+        "4:1: platform.params.gyro.time_constant: unknown key",
+        &["`time_constant_s`", "; did you mean `time_constant_s`?"],
     ),
     (
         "gyro_time_constant_negative.toml",

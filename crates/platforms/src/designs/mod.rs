@@ -24,7 +24,7 @@ crate::registry! {
     pub enum Design: DesignDef, "platform design" {
         "mit-level-vial" => MitLevelVial(MitLevelVialParams), "level vial → (network) → torque motor → platform on each leveling axis (the note's Figures 4–6, eqs. 1–3)";
         "bare-floor" => BareFloor(BareFloorParams), "the instrument bolted to the ground (no platform)";
-        "nortronics-blend" => NortronicsBlend(NortronicsBlendParams), "gyro above a 0.0015-Hz transition, accelerometer below it with an integrating loop for the gyro's drift, lead-compensated gyro loop, on each leveling axis (the note's Figures 10-11)";
+        "nortronics-blend" => NortronicsBlend(NortronicsBlendParams), "gyro above a 0.0015-Hz transition, accelerometer below it with an integrating loop for the gyro's drift, lead-compensated gyro loop, on each leveling axis (the note's Figures 10–11)";
         "pendulum-controlled" => PendulumControlled(PendulumControlledParams), "a damped pendulum hanging from the platform → torque motor → platform on each leveling axis, no compensation (the note's Figure 13)";
     }
 }

@@ -53,7 +53,7 @@
 //! spin axis (south) carries the Earth rate ω_E cos λ, so its float angle adds a drift that
 //! leaves a floor |δy/θ₀y| ≈ h·ω_E cos λ/K = 3.4e-4 below ~0.05 Hz, where the loop's own
 //! rejection is deeper; and above ~0.5 Hz the gyros' g-sensitivity carries more of a/g into δ
-//! than the (filtered) accelerometer does — still 5 to 100 times less than the level vial's.
+//! than the (filtered) accelerometer does — still 5 to 200 times less than the level vial's.
 
 use padsim_dynamics::Complex;
 use padsim_dynamics::blocks::{Gain, LeadLag, Sum, TransferFunction};
@@ -123,6 +123,58 @@ pub fn control_accelerometer() -> ForceRebalanceAccelParams {
     }
 }
 
+/// The serde form of [`NortronicsBlendParams::gyro`]: `sensors::RateIntegratingGyroParams`'s
+/// keys, with the *design's* defaults ([`control_gyro`]) for the keys a partial
+/// `[platform.params.gyro]` table leaves out (a remote definition: the compiler checks it
+/// lists every field of the sensors' struct).
+#[derive(Serialize, Deserialize)]
+#[serde(
+    remote = "RateIntegratingGyroParams",
+    deny_unknown_fields,
+    default = "control_gyro"
+)]
+struct ControlGyroSerde {
+    time_constant_s: f64,
+    gain: f64,
+    loop_mode: GyroLoop,
+    loop_natural_freq_hz: f64,
+    loop_damping_ratio: f64,
+    scale_factor_error_ppm: f64,
+    bias_deg_per_hr: f64,
+    arw_deg_per_sqrt_hr: f64,
+    bias_instability_deg_per_hr: f64,
+    flicker_min_time_s: f64,
+    flicker_max_time_s: f64,
+    rrw_deg_per_hr_per_sqrt_hr: f64,
+    drift_psd: Vec<[f64; 2]>,
+    pickoff_noise_rad_per_sqrt_hz: f64,
+    g_sensitivity_ia_deg_per_hr_per_g: f64,
+    g_sensitivity_sra_deg_per_hr_per_g: f64,
+    anisoelastic_deg_per_hr_per_g2: f64,
+}
+
+/// The serde form of [`NortronicsBlendParams::accelerometer`]:
+/// `sensors::ForceRebalanceAccelParams`'s keys with the design's defaults
+/// ([`control_accelerometer`]) for the keys a partial table leaves out.
+#[derive(Serialize, Deserialize)]
+#[serde(
+    remote = "ForceRebalanceAccelParams",
+    deny_unknown_fields,
+    default = "control_accelerometer"
+)]
+struct ControlAccelSerde {
+    time_constant_s: f64,
+    scale_factor_error_ppm: f64,
+    bias_ug: f64,
+    vrw_ug_per_sqrt_hz: f64,
+    bias_instability_ug: f64,
+    flicker_min_time_s: f64,
+    flicker_max_time_s: f64,
+    threshold_ug: f64,
+    full_scale_g: f64,
+    angular_accel_sensitivity_m: f64,
+}
+
 /// Parameters of `nortronics-blend` (Figures 10–11).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -130,12 +182,15 @@ pub struct NortronicsBlendParams {
     /// The control gyro of each leveling axis (`[platform.params.gyro]`): input axis along the
     /// leveling axis (north for the tilt about north, east for the tilt about east), output
     /// axis down, spin axis horizontal. Default [`control_gyro`] (τ = 0.7 s, 0.1 millideg/hr
-    /// drift class, open loop).
+    /// drift class, open loop); keys left out of a partial table take those defaults, not
+    /// `sensors`' (`[platform.params.gyro]` has `sensors`' keys).
+    #[serde(with = "ControlGyroSerde")]
     pub gyro: RateIntegratingGyroParams,
     /// The control accelerometer of each leveling axis (`[platform.params.accelerometer]`):
     /// input axis horizontal, perpendicular to the leveling axis, so that it reads `g·(δ +
     /// a/g)` (west for the tilt about north, north for the tilt about east). Default
-    /// [`control_accelerometer`].
+    /// [`control_accelerometer`], likewise for a partial table.
+    #[serde(with = "ControlAccelSerde")]
     pub accelerometer: ForceRebalanceAccelParams,
     /// Transition frequency `f_t = K_a/2π` (Hz) between accelerometer and gyro control: the
     /// proportional erection gain `K_a` (rad/s of commanded platform rate per rad of
@@ -1330,6 +1385,17 @@ mod tests {
         .unwrap_err()
         .to_string();
         assert!(e.contains("transition_hz"), "{e}");
+        let e = serde_json::from_str::<Design>(
+            r#"{"name":"nortronics-blend","params":{"gyro":{"tau_s":0.7}}}"#,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("tau_s"), "{e}");
+        let full = Design::NortronicsBlend(NortronicsBlendParams::default());
+        let back: Design = serde_json::from_str(&serde_json::to_string(&full).unwrap()).unwrap();
+        assert_eq!(back, full);
+        let back: Design = toml::from_str(&toml::to_string(&full).unwrap()).unwrap();
+        assert_eq!(back, full);
         let d: Design = toml::from_str(
             "name = \"nortronics-blend\"\n[params]\nservo_bandwidth_hz = 1.0\n[params.gyro]\ngain = 500.0\n",
         )
@@ -1338,9 +1404,11 @@ mod tests {
             Design::NortronicsBlend(p) => {
                 assert_eq!(p.servo_bandwidth_hz, 1.0);
                 assert_eq!(p.gyro.gain, 500.0);
-                // A partial gyro table keeps sensors' defaults, not the design's (serde fills
-                // the missing fields from RateIntegratingGyroParams::default()).
-                assert_eq!(p.gyro.time_constant_s, 0.2);
+                // A partial table keeps the design's defaults for the keys it leaves out.
+                let mut want = control_gyro();
+                want.gain = 500.0;
+                assert_eq!(p.gyro, want);
+                assert_eq!(p.accelerometer, control_accelerometer());
             }
             other => panic!("{other:?}"),
         }
