@@ -38,8 +38,15 @@ pub const fn mix64(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// FNV-1a over the bytes of a name (stable across platforms and Rust versions).
-const fn fnv1a(bytes: &[u8]) -> u64 {
+/// 64-bit FNV-1a over `bytes` (offset basis `0xcbf29ce484222325`, prime `0x100000001b3`):
+/// stable across platforms and Rust versions. Names streams here; padsim's batch runs also
+/// use it to fingerprint a run's canonical spec.
+///
+/// ```
+/// assert_eq!(padsim_random::fnv1a(b""), 0xcbf2_9ce4_8422_2325);
+/// assert_eq!(padsim_random::fnv1a(b"a"), 0xaf63_dc4c_8601_ec8c);
+/// ```
+pub const fn fnv1a(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     let mut i = 0;
     while i < bytes.len() {

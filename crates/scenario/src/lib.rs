@@ -39,11 +39,13 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 use toml::de::DeTable;
 
+pub mod doc;
 mod error;
 mod file;
 mod files;
 pub mod locate;
 mod message;
+pub mod sweep;
 
 pub use error::{Located, ScenarioError};
 pub use file::MAX_SCENARIO_BYTES;
@@ -51,6 +53,10 @@ pub use files::{MAX_TABLE_BYTES, Reference, ReferenceError};
 pub use locate::{KeyIndex, KeyPath, Segment, line_col};
 use message::Concern;
 pub use message::suggest;
+pub use sweep::{
+    ExpandedRun, Expansion, MAX_SWEEP_RUNS, Swept, expand, expand_text, replica_seed,
+    safe_component, scenario_name, spec_hash,
+};
 
 use padsim_ground::Channel;
 pub use padsim_testbench::RunSpec;
@@ -154,7 +160,16 @@ pub fn load_as<T: ScenarioSpec>(path: impl AsRef<Path>) -> Result<Scenario<T>, S
 /// # Errors
 /// As [`load`], less the file checks.
 pub fn parse(text: &str, origin: &Path) -> Result<Scenario, ScenarioError> {
-    parse_as(text, origin)
+    parse_as(text, origin).map_err(|e| match e {
+        // A sweep is not one run: say what it is rather than "unknown key".
+        ScenarioError::At(l) if l.key.as_deref() == Some("sweep") => ScenarioError::At(Located {
+            message: "this scenario has a [sweep]: it expands into several runs (`padsim batch` \
+                      runs them, `padsim dump --expand` lists them)"
+                .to_string(),
+            ..l
+        }),
+        other => other,
+    })
 }
 
 /// The built-in default scenario ([`DEFAULT_SCENARIO`]), checked.
@@ -183,6 +198,53 @@ pub fn parse_as<T: ScenarioSpec>(text: &str, origin: &Path) -> Result<Scenario<T
     };
 
     // 1. TOML syntax, with every key's span kept for the messages below.
+    let index = syntax_index(text, &file)?;
+
+    // 2. The schema: unknown keys and names, types.
+    let spec: T = toml::from_str(text).map_err(|e| locate_de_error(&e, &index, &at))?;
+
+    // 3. References outside the file: PSD names and table files.
+    let base_dir = origin.parent().unwrap_or(Path::new(""));
+    let mut spec = spec;
+    spec.visit_references(&mut |r| files::resolve(r, base_dir))
+        .map_err(|bad| {
+            let path = KeyPath::parse(&bad.key);
+            let offset = index.offset_of(&path).unwrap_or(0);
+            at(offset, Some(bad.key), bad.message)
+        })?;
+
+    // 4. The schema's own checks (ranges, consistency, the run's numerics).
+    spec.check().map_err(|m| {
+        let CheckMessage {
+            path,
+            parameter,
+            rest,
+        } = split_key_path(&m);
+        let path = path.map(|p| check_path(&index, p, parameter.as_deref()));
+        let offset = path.as_ref().and_then(|p| index.offset_of(p)).unwrap_or(0);
+        at(offset, path.map(|p| p.to_string()), one_line(&rest))
+    })?;
+
+    Ok(Scenario {
+        spec,
+        source_path: Some(origin.to_path_buf()),
+        text: text.to_string(),
+    })
+}
+
+/// Checks `text`'s TOML syntax (the first error located, with the key or table it is in) and
+/// that it holds at least one key; returns every key path's spans.
+pub(crate) fn syntax_index(text: &str, file: &str) -> Result<KeyIndex, ScenarioError> {
+    let at = |offset: usize, key: Option<String>, message: String| {
+        let (line, col) = line_col(text, offset);
+        ScenarioError::At(Located {
+            file: file.to_string(),
+            line,
+            col,
+            key,
+            message,
+        })
+    };
     let (doc, syntax_errors) = DeTable::parse_recoverable(text);
     let index = KeyIndex::new(doc.get_ref());
     if let Some(e) = syntax_errors.first() {
@@ -217,74 +279,53 @@ pub fn parse_as<T: ScenarioSpec>(text: &str, origin: &Path) -> Result<Scenario<T
         return Err(at(span.start, key, message));
     }
     if index.is_empty() {
-        return Err(ScenarioError::Empty { path: file });
+        return Err(ScenarioError::Empty {
+            path: file.to_string(),
+        });
     }
+    Ok(index)
+}
 
-    // 2. The schema: unknown keys and names, types.
-    let spec: T = toml::from_str(text).map_err(|e| {
-        let span = e.span().unwrap_or(0..0);
-        let mut path = index.path_at(&span).cloned().unwrap_or_default();
-        let mut offset = span.start;
-        let (mut message, concern) = message::rewrite_with_concern(e.message());
-        // Errors raised while reading a whole table carry the table's span: point at the key.
-        // (An unknown key is shown at the key, an unknown name at the name.)
-        let mut refine = |to: KeyPath, path: &mut KeyPath, at_value: bool| {
-            let found = if at_value {
-                index.value_offset_of(&to)
-            } else {
-                index.offset_of(&to).filter(|_| index.contains(&to))
-            };
-            if let Some(o) = found {
-                offset = o;
-                *path = to;
-            }
+/// A deserialisation error placed at the key it is about (see [`parse_as`], stage 2).
+pub(crate) fn locate_de_error(
+    e: &toml::de::Error,
+    index: &KeyIndex,
+    at: &dyn Fn(usize, Option<String>, String) -> ScenarioError,
+) -> ScenarioError {
+    let span = e.span().unwrap_or(0..0);
+    let mut path = index.path_at(&span).cloned().unwrap_or_default();
+    let mut offset = span.start;
+    let (mut message, concern) = message::rewrite_with_concern(e.message());
+    // Errors raised while reading a whole table carry the table's span: point at the key.
+    // (An unknown key is shown at the key, an unknown name at the name.)
+    let mut refine = |to: KeyPath, path: &mut KeyPath, at_value: bool| {
+        let found = if at_value {
+            index.value_offset_of(&to)
+        } else {
+            index.offset_of(&to).filter(|_| index.contains(&to))
         };
-        match concern {
-            Concern::UnknownKey(k) if path.0.last() != Some(&Segment::Key(k.clone())) => {
-                refine(path.child(&k), &mut path, false)
-            }
-            Concern::UnknownName => refine(path.child("name"), &mut path, true),
-            Concern::NameBeforeParams if !index.contains(&path.child("name")) => {
-                message = "missing key `name` (a named table is `name`, then optional `params`)"
-                    .to_string();
-            }
-            Concern::NotAName => {
-                let found = index.kind_of(&path).unwrap_or("another type");
-                message = format!("expected a name (a string), found {found}");
-            }
-            _ => {}
+        if let Some(o) = found {
+            offset = o;
+            *path = to;
         }
-        let key = (!path.is_root()).then(|| path.to_string());
-        at(offset, key, message)
-    })?;
-
-    // 3. References outside the file: PSD names and table files.
-    let base_dir = origin.parent().unwrap_or(Path::new(""));
-    let mut spec = spec;
-    spec.visit_references(&mut |r| files::resolve(r, base_dir))
-        .map_err(|bad| {
-            let path = KeyPath::parse(&bad.key);
-            let offset = index.offset_of(&path).unwrap_or(0);
-            at(offset, Some(bad.key), bad.message)
-        })?;
-
-    // 4. The schema's own checks (ranges, consistency, the run's numerics).
-    spec.check().map_err(|m| {
-        let CheckMessage {
-            path,
-            parameter,
-            rest,
-        } = split_key_path(&m);
-        let path = path.map(|p| check_path(&index, p, parameter.as_deref()));
-        let offset = path.as_ref().and_then(|p| index.offset_of(p)).unwrap_or(0);
-        at(offset, path.map(|p| p.to_string()), one_line(&rest))
-    })?;
-
-    Ok(Scenario {
-        spec,
-        source_path: Some(origin.to_path_buf()),
-        text: text.to_string(),
-    })
+    };
+    match concern {
+        Concern::UnknownKey(k) if path.0.last() != Some(&Segment::Key(k.clone())) => {
+            refine(path.child(&k), &mut path, false)
+        }
+        Concern::UnknownName => refine(path.child("name"), &mut path, true),
+        Concern::NameBeforeParams if !index.contains(&path.child("name")) => {
+            message =
+                "missing key `name` (a named table is `name`, then optional `params`)".to_string();
+        }
+        Concern::NotAName => {
+            let found = index.kind_of(&path).unwrap_or("another type");
+            message = format!("expected a name (a string), found {found}");
+        }
+        _ => {}
+    }
+    let key = (!path.is_root()).then(|| path.to_string());
+    at(offset, key, message)
 }
 
 /// A check's message split: its key path, a parameter it names inside that path, and the
