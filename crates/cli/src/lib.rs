@@ -8,11 +8,15 @@
 //! Commands:
 //! - `padsim run`: the main job — a platform design on a site with an instrument under test,
 //!   reduced by a test procedure ([`run`]).
+//! - `padsim batch`: every run of many scenarios and sweeps, in parallel, resumable, sharded
+//!   for a cluster, with summaries ([`batch`], [`summary`]); `padsim merge` joins the shards
+//!   ([`merge`]).
 //! - `padsim analyze`: predictions and the noise budget of a scenario ([`analyze`]).
 //! - `padsim synth`: ground-motion synthesis to CSV ([`synth`]).
 //! - `padsim psd`: PSD estimate of a CSV signal per 1/3-decade band beside a model ([`psd`]).
 //! - `padsim validate`: check scenario files ([`validate`]).
-//! - `padsim dump`: a scenario with every default written out ([`dump`]).
+//! - `padsim dump`: a scenario with every default written out, or the runs a sweep expands
+//!   into ([`dump`]).
 //! - `padsim list-psds`: the built-in PSD models.
 //! - `padsim list designs|instruments|procedures|sites|psds`: what a scenario can name, from the
 //!   registries.
@@ -22,11 +26,14 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 pub mod analyze;
+pub mod batch;
 pub mod csv;
 pub mod dump;
+pub mod merge;
 pub mod output;
 pub mod psd;
 pub mod run;
+pub mod summary;
 pub mod synth;
 pub mod validate;
 
@@ -45,6 +52,13 @@ pub enum Command {
     /// Run platform designs on a site with a gyro under a drift test, and report the error each
     /// platform adds beside its frequency-domain prediction (the main job).
     Run(run::RunArgs),
+    /// Run many scenarios and every run of their sweeps in parallel (resumable, shardable for
+    /// Slurm arrays and Kubernetes indexed Jobs), each run's report under DIR/<run id>/, and
+    /// DIR/summary.{csv,json,md}.
+    Batch(batch::BatchArgs),
+    /// Combine the output folders of a batch's shards into the folder the whole batch would
+    /// have written (the same summaries, byte for byte).
+    Merge(merge::MergeArgs),
     /// Predict a scenario's metrics and its noise budget (each source's share of each metric, per
     /// Table I band and in total) without a time-domain run; --simulate adds the one-source runs.
     Analyze(analyze::AnalyzeArgs),
@@ -55,7 +69,8 @@ pub enum Command {
     /// Check scenario files (strictly: unknown keys, bad values, the run's numerics) without
     /// running them; prints `FILE: ok` or the file's one-line error for each.
     Validate(validate::ValidateArgs),
-    /// Print a scenario as it will run: TOML with every default written out.
+    /// Print a scenario as it will run: TOML with every default written out (--expand: the
+    /// runs of its sweep; --run ID: one of them).
     Dump(dump::DumpArgs),
     /// List the built-in PSD models.
     ListPsds,
@@ -101,6 +116,8 @@ pub fn main() -> ExitCode {
 pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Run(a) => run::run(a),
+        Command::Batch(a) => batch::run(a),
+        Command::Merge(a) => merge::run(a),
         Command::Analyze(a) => analyze::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Psd(a) => psd::run(a),

@@ -7,7 +7,7 @@ use anyhow::{Context, Result};
 use clap::Args;
 use padsim_testbench::{RunReport, RunSpec};
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Arguments of `padsim run`.
@@ -27,21 +27,84 @@ pub struct RunArgs {
 }
 
 /// What `report.json` holds: the resolved scenario and one report per run (the platform, then
-/// each `[[compare]]` design).
-#[derive(Debug, Serialize)]
+/// each `[[compare]]` design). `padsim run -o` and `padsim batch` (one per expanded run) write
+/// the same format ([`write_report`]).
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ScenarioReport {
     /// padsim's version.
     pub padsim_version: String,
     /// The scenario file, if any.
     pub scenario_file: Option<String>,
+    /// The fingerprint of `scenario` ([`padsim_scenario::spec_hash`]): a batch redoes a run
+    /// whose report does not carry its spec's hash.
+    pub spec_hash: String,
+    /// Which run of a batch this is (absent for `padsim run`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub batch: Option<BatchRunInfo>,
     /// The resolved scenario, every default written out.
     pub scenario: RunSpec,
     /// One report per run.
     pub runs: Vec<RunReport>,
 }
 
+/// A batch run's place in its sweep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BatchRunInfo {
+    /// The run id (also its folder under the batch's output folder).
+    pub id: String,
+    /// Its parameter point's id (the id without `/seed=K`).
+    pub point_id: String,
+    /// The Monte-Carlo replica `K`, for a sweep with `seeds`.
+    pub replica: Option<u64>,
+    /// The swept keys' values, in axis order.
+    pub values: Vec<SweptValue>,
+}
+
+/// One swept key's value.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweptValue {
+    /// The key path set in the scenario.
+    pub key: String,
+    /// The value set there.
+    pub value: serde_json::Value,
+}
+
+impl ScenarioReport {
+    /// The report of `spec`'s runs, with its hash.
+    pub fn new(
+        scenario_file: Option<String>,
+        batch: Option<BatchRunInfo>,
+        spec: RunSpec,
+        runs: Vec<RunReport>,
+    ) -> ScenarioReport {
+        ScenarioReport {
+            padsim_version: env!("CARGO_PKG_VERSION").to_string(),
+            scenario_file,
+            spec_hash: padsim_scenario::spec_hash(&spec),
+            batch,
+            scenario: spec,
+            runs,
+        }
+    }
+}
+
+/// Write `report` as `dir/report.json` (pretty JSON, atomically); returns the file's path.
+///
+/// # Errors
+/// The report cannot be serialised or the file written.
+pub fn write_report(dir: &Path, report: &ScenarioReport) -> Result<PathBuf> {
+    let mut text = serde_json::to_string_pretty(report).context("cannot serialise the report")?;
+    text.push('\n');
+    let path = dir.join("report.json");
+    crate::output::write_atomic(&path, text.as_bytes())?;
+    Ok(path)
+}
+
 /// Load the scenario (strictly, checked before any run: `padsim_scenario::load`): `file`, or the
-/// built-in default.
+/// built-in default. A file with a `[sweep]` is refused (it is many runs: `padsim batch`).
 pub fn load(file: Option<&Path>) -> Result<RunSpec> {
     Ok(match file {
         Some(p) => padsim_scenario::load(p)?.spec,
@@ -103,15 +166,13 @@ pub fn run(a: RunArgs) -> Result<()> {
         s.duration_s * reports.len() as f64 / wall_s
     );
     if let Some(dir) = out {
-        let report = ScenarioReport {
-            padsim_version: env!("CARGO_PKG_VERSION").to_string(),
-            scenario_file: a.file.as_ref().map(|f| f.display().to_string()),
-            scenario: spec.clone(),
-            runs: reports,
-        };
-        let text = serde_json::to_string_pretty(&report).context("cannot serialise the report")?;
-        let path = dir.join("report.json");
-        crate::output::write_atomic(&path, text.as_bytes())?;
+        let report = ScenarioReport::new(
+            a.file.as_ref().map(|f| f.display().to_string()),
+            None,
+            spec.clone(),
+            reports,
+        );
+        let path = write_report(&dir, &report)?;
         eprintln!("report written to {}", path.display());
     }
     Ok(())

@@ -145,18 +145,8 @@ pub struct Expansion {
     pub seeds: Option<u64>,
     /// The runs, parameter points in order (the first axis slowest), seeds fastest.
     pub runs: Vec<ExpandedRun>,
-    /// The scenario without its `[sweep]`, when that loads on its own; `None` for a file
-    /// without a sweep (its one run is the scenario).
-    pub base: Option<Result<RunSpec, String>>,
-    /// The `[sweep]` table as TOML (empty without a sweep).
-    pub sweep_toml: String,
-}
-
-impl Expansion {
-    /// Whether the file has a `[sweep]`.
-    pub fn is_sweep(&self) -> bool {
-        self.base.is_some()
-    }
+    /// Whether the file has a `[sweep]` (without one, its one run is the scenario).
+    pub swept: bool,
 }
 
 /// Loads a scenario file and expands its `[sweep]` (see the module doc). A file without one
@@ -196,8 +186,7 @@ pub fn expand_text(text: &str, origin: &Path) -> Result<Expansion, ScenarioError
                 values: Vec::new(),
                 spec: s.spec,
             }],
-            base: None,
-            sweep_toml: String::new(),
+            swept: false,
         });
     }
     let at = |offset: usize, key: Option<String>, message: String| {
@@ -226,8 +215,6 @@ pub fn expand_text(text: &str, origin: &Path) -> Result<Expansion, ScenarioError
             format!("expected a table, found {}", sweep.kind()),
         ));
     }
-    let sweep_toml = toml::to_string(&Doc::Table(vec![("sweep".into(), sweep.clone())]))
-        .map_err(|e| ScenarioError::Dump(e.to_string()))?;
     if matches!(&doc, Doc::Table(t) if t.is_empty()) {
         // Only a [sweep]: the runs are the default scenario's (an empty file is refused, a
         // file with a sweep is not empty).
@@ -248,7 +235,7 @@ pub fn expand_text(text: &str, origin: &Path) -> Result<Expansion, ScenarioError
         ));
     }
 
-    // The scenario without its sweep: where its own errors are, and what `dump` prints.
+    // The scenario without its sweep: an error it makes on its own is shown where it is written.
     let load = |d: &Doc| -> Result<RunSpec, Located> {
         let generated = toml::to_string(d).map_err(|e| Located {
             file: file.clone(),
@@ -366,8 +353,7 @@ pub fn expand_text(text: &str, origin: &Path) -> Result<Expansion, ScenarioError
             .collect(),
         seeds: plan.seeds,
         runs,
-        base: Some(base.map_err(|l| l.to_string())),
-        sweep_toml,
+        swept: true,
     })
 }
 
@@ -936,7 +922,7 @@ mod tests {
         let e = expand_text(BASE, Path::new("dir/plain.toml")).unwrap();
         assert_eq!(e.runs.len(), 1);
         assert_eq!(e.runs[0].id, "plain");
-        assert!(!e.is_sweep());
+        assert!(!e.swept);
     }
 
     #[test]
