@@ -1,9 +1,11 @@
 //! End-to-end tests of the first vertical slice: ground → platform diagram → instrument →
 //! procedure → report, each against an independent reference (the linear analysis of the
 //! same diagram, the note's closed forms, the frequency-domain prediction with its computed
-//! statistical error); and the scenario files' strict errors through the real binary.
+//! statistical error); the scenario files' strict errors through the real binary; and batches
+//! (sweeps, resumption, shards) through the real binary.
 
 mod e2e {
+    pub mod batch;
     pub mod broken_scenarios;
     pub mod budget;
     pub mod drift_test;

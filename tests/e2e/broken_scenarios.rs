@@ -223,6 +223,44 @@ const CASES: &[(&str, &str, &[&str])] = &[
         &[],
     ),
     (
+        "sweep_unknown_path.toml",
+        "4:1: sweep.\"platform.params.loop_gain_per_sec\": platform.params.loop_gain_per_sec: unknown key",
+        &[
+            "did you mean `loop_gain_per_s`?",
+            "(run `sweep_unknown_path/loop_gain_per_sec=0.02`)",
+        ],
+    ),
+    (
+        "sweep_wrong_type.toml",
+        "2:23: sweep.\"run.step_s\"[1]: run.step_s: expected a number, found string \"fast\"",
+        &["(run `sweep_wrong_type/step_s=fast`"],
+    ),
+    (
+        "sweep_unstable_value.toml",
+        "4:44: sweep.\"platform.params.loop_gain_per_s\"[1]: platform.params.loop_gain_per_s: design `mit-level-vial`: parameter `loop_gain_per_s` 5 1/s makes the loop unstable",
+        &["(run `sweep_unstable_value/loop_gain_per_s=5`, platform.params.loop_gain_per_s = 5.0)"],
+    ),
+    (
+        "sweep_zip_lengths.toml",
+        "3:1: sweep.zip.\"run.warmup_s\": zipped lists advance together: `run.warmup_s` has 1 value, `run.step_s` has 2 values",
+        &[],
+    ),
+    (
+        "sweep_misspelt_seeds.toml",
+        "2:1: sweep.seed: expected the values to sweep",
+        &["found integer 8; did you mean `seeds`?"],
+    ),
+    (
+        "sweep_bad_range.toml",
+        "2:35: sweep.\"run.step_s\".log_to: must be finite and > 0 (log-spaced), got -0.1",
+        &[],
+    ),
+    (
+        "sweep_absent_entry.toml",
+        "2:1: sweep.\"procedure[2].params.time_constants_s\": `procedure[2].params.time_constants_s`: `procedure` is not written in the scenario",
+        &[],
+    ),
+    (
         "psd_unit_unsuited_to_channel.toml",
         "1:1: site.channels.tilt_x: ",
         &["'weinstock-accel' is in g", "rad"],
@@ -450,11 +488,34 @@ fn every_shipped_scenario_validates_and_dumps() {
             f.display(),
             String::from_utf8_lossy(&out.stderr)
         );
-        let dumped = Command::new(env!("CARGO_BIN_EXE_padsim"))
-            .arg("dump")
-            .arg(f)
-            .output()
-            .unwrap();
+        // A sweep is many runs: its first run, as `dump --expand` lists it, is a scenario.
+        let listed = String::from_utf8(out.stdout).unwrap();
+        let mut dump = Command::new(env!("CARGO_BIN_EXE_padsim"));
+        dump.arg("dump");
+        if listed.trim_end().ends_with(" runs)") {
+            let expanded = Command::new(env!("CARGO_BIN_EXE_padsim"))
+                .args(["dump", "--expand"])
+                .arg(f)
+                .output()
+                .unwrap();
+            assert!(expanded.status.success());
+            let table = String::from_utf8(expanded.stdout).unwrap();
+            let first = table
+                .lines()
+                .nth(1)
+                .expect("a run")
+                .split_whitespace()
+                .nth(1)
+                .unwrap();
+            dump.args(["--run", first]);
+            let whole = Command::new(env!("CARGO_BIN_EXE_padsim"))
+                .arg("dump")
+                .arg(f)
+                .output()
+                .unwrap();
+            assert!(!whole.status.success(), "a sweep dumps one run at a time");
+        }
+        let dumped = dump.arg(f).output().unwrap();
         assert!(
             dumped.status.success(),
             "{}",

@@ -475,7 +475,11 @@ pub fn run(a: BatchArgs) -> Result<()> {
     );
     let selected: Vec<&PlannedRun> = planned
         .iter()
-        .filter(|r| shard.as_ref().is_none_or(|(s, _)| r.index % s.count == s.index - 1))
+        .filter(|r| {
+            shard
+                .as_ref()
+                .is_none_or(|(s, _)| r.index % s.count == s.index - 1)
+        })
         .collect();
     let done: Vec<Option<ScenarioReport>> =
         selected.iter().map(|r| finished_report(&out, r)).collect();

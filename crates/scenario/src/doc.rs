@@ -107,6 +107,13 @@ impl Doc {
                     };
                     let at = match entries.iter().position(|(key, _)| key == k) {
                         Some(at) => at,
+                        None if matches!(path.0.get(i + 1), Some(Segment::Index(_))) => {
+                            return Err(format!(
+                                "`{}` is not written in the scenario: a sweep changes the \
+                                 entries a scenario writes (write them out)",
+                                walked.child(k)
+                            ));
+                        }
                         None => {
                             entries.push((k.clone(), Doc::Table(Vec::new())));
                             entries.len() - 1
@@ -378,6 +385,13 @@ mod tests {
             .set(&KeyPath::parse("run.step_s.x"), Doc::Int(1))
             .unwrap_err();
         assert_eq!(e, "`run.step_s` is a float, not a table: it has no key `x`");
+        let e = doc
+            .set(&KeyPath::parse("compare[0].name"), Doc::Int(1))
+            .unwrap_err();
+        assert!(
+            e.starts_with("`compare` is not written in the scenario"),
+            "{e}"
+        );
         let e = doc.set(&KeyPath::parse("run[0]"), Doc::Int(1)).unwrap_err();
         assert_eq!(e, "`run` is a table, not an array: it has no entry [0]");
     }

@@ -504,10 +504,11 @@ impl Plan {
                 return Err(err(
                     &k.at,
                     format!(
-                        "zipped lists advance together: `{}` has {} values, `{}` has {len}",
+                        "zipped lists advance together: `{}` has {}, `{}` has {}",
                         k.target,
-                        k.values.len(),
-                        keys[0].target
+                        values(k.values.len()),
+                        keys[0].target,
+                        values(len)
                     ),
                 ));
             }
@@ -719,6 +720,10 @@ fn range_values(
             Doc::Float(x)
         })
         .collect())
+}
+
+fn values(n: usize) -> String {
+    format!("{n} value{}", if n == 1 { "" } else { "s" })
 }
 
 /// Each key's label (the shortest tail of its path that no other swept key ends with; a
