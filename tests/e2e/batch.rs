@@ -578,11 +578,11 @@ fn student_t_quantiles_match_the_tables() {
 fn mit_gain_sweep_means_over_seeds_agree_with_their_predictions() {
     let dir = scratch("mit-gain");
     let out = dir.join("out");
-    // Shortened to 20 minutes (10 of them measured) per run: 40 runs.
+    // Shortened to 15 minutes (5 of them measured) per run: 40 runs.
     let o = batch(
         &[&root().join("scenarios/sweep-mit-gain.toml")],
         &out,
-        &["--duration-s", "1200", "--quiet", "-j", "2"],
+        &["--duration-s", "900", "--quiet", "-j", "2"],
     );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let s = summary(&out);

@@ -396,6 +396,13 @@ pub fn run_one(r: &PlannedRun, progress: &BatchProgress) -> Result<ScenarioRepor
     ))
 }
 
+/// A run's outcome: its report, or its error on one line.
+pub type Outcome = Result<ScenarioReport, String>;
+
+/// What [`execute`] hands each run's outcome to as the run ends (to write its report); it
+/// returns the outcome to keep.
+pub type Finish<'a> = dyn Fn(&PlannedRun, Outcome) -> Outcome + Sync + 'a;
+
 /// Runs `runs` on a local pool of `jobs` threads (rayon across runs), each result handed to
 /// `finish` as it ends (which writes its report); the results in the order of `runs`.
 ///
@@ -405,11 +412,8 @@ pub fn execute(
     runs: &[&PlannedRun],
     jobs: usize,
     progress: &BatchProgress,
-    finish: &(
-         dyn Fn(&PlannedRun, Result<ScenarioReport, String>) -> Result<ScenarioReport, String>
-             + Sync
-     ),
-) -> Result<Vec<Result<ScenarioReport, String>>> {
+    finish: &Finish<'_>,
+) -> Result<Vec<Outcome>> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
         .thread_name(|i| format!("padsim-batch-{i}"))

@@ -34,7 +34,7 @@ pub struct DumpArgs {
 pub fn run(args: DumpArgs) -> Result<()> {
     let e = padsim_scenario::expand(&args.file)?;
     if args.expand {
-        print!("{}", expansion_table(&e));
+        crate::output::print_stdout(&expansion_table(&e))?;
         return Ok(());
     }
     if let Some(id) = &args.run {
@@ -49,7 +49,7 @@ pub fn run(args: DumpArgs) -> Result<()> {
             }
             bail!(m);
         };
-        print!("{}", padsim_scenario::dump(&r.spec)?);
+        crate::output::print_stdout(&padsim_scenario::dump(&r.spec)?)?;
         return Ok(());
     }
     if e.swept {
@@ -60,7 +60,7 @@ pub fn run(args: DumpArgs) -> Result<()> {
             e.runs.len()
         );
     }
-    print!("{}", padsim_scenario::dump(&e.runs[0].spec)?);
+    crate::output::print_stdout(&padsim_scenario::dump(&e.runs[0].spec)?)?;
     Ok(())
 }
 

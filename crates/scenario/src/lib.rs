@@ -14,6 +14,11 @@
 //!   [`default_scenario`].
 //! - [`ScenarioSpec`]: what a schema type provides (serde both ways and its checks), so the
 //!   machinery also serves other schema types ([`load_as`], [`parse_as`]).
+//! - [`expand`]`(path)` → [`Expansion`]: a scenario with a `[sweep]` table (grids, zipped
+//!   lists, ranges, Monte-Carlo [`replica_seed`]s) as its [`ExpandedRun`]s, each loaded and
+//!   checked like a file of its own, with readable ids; [`spec_hash`] fingerprints a run's
+//!   spec ([`sweep`] has the format, [`doc::Doc`] the document it edits). [`load`] and
+//!   [`parse`] refuse a sweep: it is many runs.
 //!
 //! Every error is one line, `FILE:LINE:COL: KEY.PATH: what was expected, what was found`:
 //!
@@ -141,7 +146,9 @@ pub struct Scenario<T = RunSpec> {
 /// A [`ScenarioError`] whose message starts with the file's name: no such file, not a regular
 /// file, larger than [`MAX_SCENARIO_BYTES`], binary, empty, or a located error.
 pub fn load(path: impl AsRef<Path>) -> Result<Scenario, ScenarioError> {
-    load_as(path)
+    let path = path.as_ref();
+    let text = file::read_text_limited(path, MAX_SCENARIO_BYTES)?;
+    parse(&text, path)
 }
 
 /// [`load`] for any schema type.
@@ -155,7 +162,8 @@ pub fn load_as<T: ScenarioSpec>(path: impl AsRef<Path>) -> Result<Scenario<T>, S
 }
 
 /// Parses and checks scenario text; `origin` names it in errors and is the file relative
-/// table paths are resolved against.
+/// table paths are resolved against. A scenario with a `[sweep]` is many runs, refused here
+/// with an error at `sweep` ([`expand`] takes it).
 ///
 /// # Errors
 /// As [`load`], less the file checks.
