@@ -45,11 +45,30 @@ fn every_shipped_scenario_loads_and_its_dump_is_a_fixed_point() {
             continue;
         }
         n += 1;
-        let s = load(&path).unwrap_or_else(|e| panic!("{e}"));
-        let once = dump(&s.spec).unwrap();
-        let back = parse(&once, &path).unwrap_or_else(|e| panic!("{e}\n{once}"));
-        assert_eq!(back.spec, s.spec, "{}", path.display());
-        assert_eq!(dump(&back.spec).unwrap(), once, "{}", path.display());
+        // A sweep is refused by `load` and taken by `expand`: each of its runs dumps to a
+        // scenario of its own.
+        let e = padsim_scenario::expand(&path).unwrap_or_else(|e| panic!("{e}"));
+        if e.swept {
+            let refused = load(&path).unwrap_err().to_string();
+            assert!(
+                refused.contains(": sweep: this scenario has a [sweep]"),
+                "{refused}"
+            );
+        } else {
+            assert_eq!(load(&path).unwrap().spec, e.runs[0].spec);
+        }
+        for r in &e.runs {
+            let once = dump(&r.spec).unwrap();
+            let back = parse(&once, &path).unwrap_or_else(|e| panic!("{e}\n{once}"));
+            assert_eq!(back.spec, r.spec, "{} {}", path.display(), r.id);
+            assert_eq!(
+                dump(&back.spec).unwrap(),
+                once,
+                "{} {}",
+                path.display(),
+                r.id
+            );
+        }
     }
     assert!(n >= 1);
 }
