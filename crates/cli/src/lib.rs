@@ -9,6 +9,8 @@
 //! - `padsim run`: the main job — a platform design on a site with an instrument under test,
 //!   reduced by a test procedure ([`run`]).
 //! - `padsim analyze`: predictions and the noise budget of a scenario ([`analyze`]).
+//! - `padsim plot`: a scenario's figures as PNG or SVG: δ PSD, Bode, noise budget, Allan
+//!   deviation, Table I ([`plot`]).
 //! - `padsim synth`: ground-motion synthesis to CSV ([`synth`]).
 //! - `padsim psd`: PSD estimate of a CSV signal per 1/3-decade band beside a model ([`psd`]).
 //! - `padsim list-psds`: the built-in PSD models.
@@ -20,6 +22,7 @@ use clap::{Parser, Subcommand};
 pub mod analyze;
 pub mod csv;
 pub mod output;
+pub mod plot;
 pub mod psd;
 pub mod run;
 pub mod synth;
@@ -42,6 +45,9 @@ pub enum Command {
     /// Predict a scenario's metrics and its noise budget (each source's share of each metric, per
     /// Table I band and in total) without a time-domain run; --simulate adds the one-source runs.
     Analyze(analyze::AnalyzeArgs),
+    /// Draw a scenario's figure as PNG or SVG (by OUT's extension): delta-psd, bode, budget,
+    /// allan, table-one.
+    Plot(plot::PlotArgs),
     /// Synthesise ground motion (one channel from a PSD model, or the six channels of a site) to CSV.
     Synth(synth::SynthArgs),
     /// Estimate the PSD of a CSV signal per 1/3-decade band, optionally beside a model.
@@ -67,6 +73,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Run(a) => run::run(a),
         Command::Analyze(a) => analyze::run(a),
+        Command::Plot(a) => plot::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Psd(a) => psd::run(a),
         Command::ListPsds => {

@@ -24,6 +24,9 @@ pub struct RunArgs {
     /// Override run.duration_s (s), e.g. for a shortened run of a shipped scenario.
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub duration_s: Option<f64>,
+    /// The figures written beside the report.
+    #[command(flatten)]
+    pub plots: crate::plot::RunPlotArgs,
 }
 
 /// What `report.json` holds: the resolved scenario and one report per run (the platform, then
@@ -113,6 +116,7 @@ pub fn run(a: RunArgs) -> Result<()> {
         let path = dir.join("report.json");
         crate::output::write_atomic(&path, text.as_bytes())?;
         eprintln!("report written to {}", path.display());
+        crate::plot::write_run_plots(&spec, a.file.as_deref(), &dir, &a.plots)?;
     }
     Ok(())
 }

@@ -65,11 +65,38 @@ pub struct Budget {
     pub metrics: Vec<MetricBudget>,
 }
 
+/// One metric's budget over frequency: per source, the integrand of its share — the source's
+/// seen spectrum through the estimator's weight and the finite run's `1 − sinc²(πfT)` — at the
+/// prediction grid's nodes, in the metric's unit²/Hz. A source's integral over a Table I band
+/// is the square of its [`Share::bands`] value there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BudgetSpectra {
+    /// Metric name (as in the run report).
+    pub metric: String,
+    /// The metric's unit (the spectra are in unit²/Hz).
+    pub unit: String,
+    /// The grid's node frequencies (Hz), increasing.
+    pub f_hz: Vec<f64>,
+    /// The grid's quadrature weights (Hz): `∫ S df ≈ Σ weight·S`.
+    pub weight_hz: Vec<f64>,
+    /// `(source, integrand)` for every source of the metric's [`MetricBudget::shares`], in the
+    /// same order (largest first).
+    pub sources: Vec<(String, Vec<f64>)>,
+}
+
 /// The frequency-domain noise budget of `spec`'s platform (no time-domain run).
 ///
 /// # Errors
 /// As [`crate::check_before_run`] and [`prepare`].
 pub fn budget(spec: &RunSpec) -> Result<Budget, TestbenchError> {
+    budget_with_spectra(spec).map(|(b, _)| b)
+}
+
+/// [`budget`], with each metric's [`BudgetSpectra`] (in the order of [`Budget::metrics`]).
+///
+/// # Errors
+/// As [`budget`].
+pub fn budget_with_spectra(spec: &RunSpec) -> Result<(Budget, Vec<BudgetSpectra>), TestbenchError> {
     let spec = &spec.with_platform(spec.platform.clone());
     crate::check_before_run(spec)?;
     let Prepared {
@@ -95,6 +122,7 @@ pub fn budget(spec: &RunSpec) -> Result<Budget, TestbenchError> {
     };
     let singles: Vec<RunSpectra> = (0..n_src).map(one_source).collect();
     let mut metrics = Vec::new();
+    let mut spectra = Vec::new();
     for e in &estimators {
         if !e.additive() || !linear {
             continue;
@@ -104,6 +132,7 @@ pub fn budget(spec: &RunSpec) -> Result<Budget, TestbenchError> {
             continue;
         };
         let mut shares = Vec::new();
+        let mut curves = Vec::new();
         let mut rss = 0.0;
         for (src, single) in singles.iter().enumerate() {
             let value = e.predict(single).map_or(0.0, |(v, _)| v);
@@ -111,19 +140,26 @@ pub fn budget(spec: &RunSpec) -> Result<Budget, TestbenchError> {
                 continue;
             }
             rss += value * value;
-            let seen = single.seen(e.signal());
+            let integrand: Option<Vec<f64>> = single.seen(e.signal()).map(|sp| {
+                sp.weighted(|f| e.weight(f).unwrap_or(0.0) * finite_run_weight(f, measured_s))
+            });
             let bands = TABLE_I_BAND_EDGES_HZ
                 .windows(2)
                 .map(|w| {
-                    let ms = seen.map_or(0.0, |sp| {
-                        let v = sp.weighted(|f| {
-                            e.weight(f).unwrap_or(0.0) * finite_run_weight(f, measured_s)
-                        });
-                        grid.integrate(&v, w[0], w[1])
-                    });
+                    let ms = integrand
+                        .as_ref()
+                        .map_or(0.0, |v| grid.integrate(v, w[0], w[1]));
                     ms.max(0.0).sqrt() / si
                 })
                 .collect();
+            curves.push((
+                pred.sources[src].name.clone(),
+                integrand.map_or_else(
+                    || vec![0.0; grid.f_hz.len()],
+                    |v| v.iter().map(|x| x / (si * si)).collect(),
+                ),
+                value,
+            ));
             shares.push(Share {
                 source: pred.sources[src].name.clone(),
                 value: value / si,
@@ -136,6 +172,14 @@ pub fn budget(spec: &RunSpec) -> Result<Budget, TestbenchError> {
             });
         }
         shares.sort_by(|a, b| b.value.total_cmp(&a.value));
+        curves.sort_by(|a, b| b.2.total_cmp(&a.2));
+        spectra.push(BudgetSpectra {
+            metric: e.name(),
+            unit: unit.clone(),
+            f_hz: grid.f_hz.clone(),
+            weight_hz: grid.weight.clone(),
+            sources: curves.into_iter().map(|(n, v, _)| (n, v)).collect(),
+        });
         metrics.push(MetricBudget {
             metric: e.name(),
             unit,
@@ -144,10 +188,13 @@ pub fn budget(spec: &RunSpec) -> Result<Budget, TestbenchError> {
             shares,
         });
     }
-    Ok(Budget {
-        design: spec.platform.name().to_string(),
-        sources: pred.sources.iter().map(|s| s.name.clone()).collect(),
-        band_edges_hz: TABLE_I_BAND_EDGES_HZ.to_vec(),
-        metrics,
-    })
+    Ok((
+        Budget {
+            design: spec.platform.name().to_string(),
+            sources: pred.sources.iter().map(|s| s.name.clone()).collect(),
+            band_edges_hz: TABLE_I_BAND_EDGES_HZ.to_vec(),
+            metrics,
+        },
+        spectra,
+    ))
 }

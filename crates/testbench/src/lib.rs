@@ -50,7 +50,7 @@ mod run;
 pub mod spec;
 pub mod stats;
 
-pub use budget::{Budget, MetricBudget, Share, budget};
+pub use budget::{Budget, BudgetSpectra, MetricBudget, Share, budget, budget_with_spectra};
 pub use instrument::{
     AccelUnderTest, CaseAxes, GyroUnderTest, INDICATED_ERROR_OUTPUT, INSTRUMENT_INPUT_OUTPUT,
     Instrument, InstrumentDef, MILLIDEG_PER_HR_RAD_S, quiet_gyro,
@@ -58,8 +58,9 @@ pub use instrument::{
 pub use procedure::{Estimator, Procedure, ProcedureDef, RunGeometry, Signal};
 pub use report::{BandRow, BandTable, Metric, Prediction, RunMetadata, RunReport};
 pub use run::{
-    DesignPrediction, PROGRESS_INTERVAL_STEPS, Source, band_table, build_diagram, check_before_run,
-    is_linear, predict, run, run_with_progress,
+    DesignPrediction, PROGRESS_INTERVAL_STEPS, Prepared, SignalObserver, Source, band_table,
+    build_diagram, check_before_run, ground_response, is_linear, predict, predicted_bands, prepare,
+    run, run_observed, run_with_progress,
 };
 pub use spec::{
     ChannelOverride, ChannelOverrides, IntegratorName, LogSpec, RunSettings, RunSpec, SiteSpec,

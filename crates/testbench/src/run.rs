@@ -4,7 +4,8 @@
 use std::sync::Arc;
 
 use padsim_dynamics::{
-    Complex, Integrator, NoiseProcess, Observer, SignalView, SimOptions, linearize, poles,
+    Complex, Integrator, NoiseProcess, Observer, SignalView, SimOptions, frequency_response,
+    linearize, poles,
 };
 use padsim_ground::{Channel, GroundSynth, Site};
 use padsim_platforms::{
@@ -294,6 +295,57 @@ pub fn predict(
     })
 }
 
+/// The frequency response of `spec`'s diagram (platform + instrument, linearised with its
+/// ground and disturbances as exported inputs) from ground channel `channel` (SI: m/s² or rad)
+/// to `signal` (SI), at each of `f_hz`: `T(j2πf) = H_value + j2πf·H_rate` for an angular
+/// channel, whose rate input carries the derivative of the same signal (as in the prediction).
+///
+/// # Errors
+/// Bad parameters; linearisation failures; a signal the diagram does not export; a negative
+/// or non-finite frequency.
+pub fn ground_response(
+    spec: &RunSpec,
+    signal: Signal,
+    channel: Channel,
+    f_hz: &[f64],
+) -> Result<Vec<Complex<f64>>, TestbenchError> {
+    let pd = build_diagram(spec, GroundEntry::Exported)?;
+    let lm = linearize(&pd.diagram, &pd.operating_point())?;
+    let diagram = &pd.diagram;
+    let in_names = diagram.input_names();
+    let out_names = diagram.output_names();
+    let in_off = |n: &str| {
+        offset_of(&in_names, |x| diagram.input_size(x), n)
+            .ok_or_else(|| bad(&format!("diagram input `{n}`"), "not exported".into()))
+    };
+    let (out_name, el) = signal.output();
+    let row = offset_of(&out_names, |x| diagram.output_size(x), out_name).ok_or_else(|| {
+        bad(
+            &format!("signal `{}`", signal.name()),
+            format!("the diagram exports no `{out_name}`"),
+        )
+    })? + el;
+    let i = channel.index();
+    let (value, rate) = if i < 3 {
+        (in_off(GROUND_ACCEL_INPUT)? + i, None)
+    } else {
+        (
+            in_off(GROUND_ATTITUDE_INPUT)? + i - 3,
+            Some(in_off(GROUND_RATE_INPUT)? + i - 3),
+        )
+    };
+    f_hz.iter()
+        .map(|&f| {
+            let mut t = frequency_response(&lm, value, row, f)?;
+            if let Some(r) = rate {
+                t += Complex::new(0.0, 2.0 * std::f64::consts::PI * f)
+                    * frequency_response(&lm, r, row, f)?;
+            }
+            Ok(t)
+        })
+        .collect()
+}
+
 /// The Table I band table of a weighted full spectrum `psd` (reported unit²/Hz at the nodes).
 pub fn band_table(grid: &SpectralGrid, signal: &str, unit: &str, psd: &[f64]) -> BandTable {
     let mut rows = Vec::new();
@@ -313,6 +365,41 @@ pub fn band_table(grid: &SpectralGrid, signal: &str, unit: &str, psd: &[f64]) ->
         rows,
         total_rms: total.sqrt(),
     }
+}
+
+/// An estimator's weight applied to the ground's full spectrum of its signal, in the metric's
+/// reported unit²/Hz at the grid's nodes (`None` without a weight or a ground spectrum): what
+/// the band tables and the full-spectrum predictions integrate.
+fn ground_weighted(pred: &DesignPrediction, e: &dyn Estimator) -> Option<Vec<f64>> {
+    let full = pred.ground_full(e.signal())?;
+    e.weight(0.0)?;
+    let (_, si) = e.unit();
+    Some(
+        pred.grid
+            .f_hz
+            .iter()
+            .zip(&full)
+            .map(|(&f, &v)| v * e.weight(f).unwrap_or(0.0) / (si * si))
+            .collect(),
+    )
+}
+
+/// The Table I band tables of `spec`'s platform's metrics from the frequency domain alone: the
+/// [`RunReport::bands`] a run of it reports, without the time-domain run.
+///
+/// # Errors
+/// As [`check_before_run`] and [`prepare`].
+pub fn predicted_bands(spec: &RunSpec) -> Result<Vec<BandTable>, TestbenchError> {
+    let spec = &spec.with_platform(spec.platform.clone());
+    check_before_run(spec)?;
+    let p = prepare(spec)?;
+    Ok(p.estimators
+        .iter()
+        .filter_map(|e| {
+            let weighted = ground_weighted(&p.pred, e.as_ref())?;
+            Some(band_table(&p.pred.grid, &e.name(), &e.unit().0, &weighted))
+        })
+        .collect())
 }
 
 /// Whether the spec's diagram is linear in the sense the prediction needs: the design's and the
@@ -499,6 +586,68 @@ impl Observer for EstimatorObserver {
     }
 }
 
+/// Sees chosen [`Signal`]s of a run after every measured step (the warm-up's steps are not
+/// shown), read-only: a hook for recorders beside the procedures' estimators (a PSD estimate of
+/// δ for a plot, say), given to [`run_observed`].
+pub trait SignalObserver {
+    /// The signals wanted, in the order [`SignalObserver::observe`] receives them; each must be
+    /// exported by the run's diagram ([`Signal::IndicatedError`] and [`Signal::DeltaX`]/
+    /// [`Signal::DeltaY`] always are).
+    fn signals(&self) -> Vec<Signal>;
+    /// The values (SI) of the signals at time `t_s`, the end of a measured step.
+    fn observe(&mut self, t_s: f64, values: &[f64]);
+}
+
+/// No extra signals.
+struct NoSignals;
+
+impl SignalObserver for NoSignals {
+    fn signals(&self) -> Vec<Signal> {
+        Vec::new()
+    }
+    fn observe(&mut self, _t_s: f64, _values: &[f64]) {}
+}
+
+/// [`EstimatorObserver`] plus a [`SignalObserver`] fed after the warm-up.
+struct TappedObserver<'a> {
+    inner: EstimatorObserver,
+    extra: &'a mut dyn SignalObserver,
+    /// (exported output index, element) of each of `extra`'s signals.
+    taps: Vec<(usize, usize)>,
+    values: Vec<f64>,
+    warmup_steps: u64,
+}
+
+impl Observer for TappedObserver<'_> {
+    #[inline]
+    fn observe(&mut self, t_s: f64, step: u64, outputs: &SignalView) {
+        self.inner.observe(t_s, step, outputs);
+        if step > self.warmup_steps {
+            for (v, (idx, el)) in self.values.iter_mut().zip(&self.taps) {
+                *v = outputs.output(*idx)[*el];
+            }
+            self.extra.observe(t_s, &self.values);
+        }
+    }
+}
+
+/// The steps of a run in chunks of [`PROGRESS_INTERVAL_STEPS`], `progress` called after each.
+fn drive(
+    sim: &mut padsim_dynamics::Simulator,
+    n_total: u64,
+    obs: &mut impl Observer,
+    progress: &(dyn Fn(u64, u64) + Sync),
+) -> Result<(), TestbenchError> {
+    let mut done = 0u64;
+    while done < n_total {
+        let chunk = PROGRESS_INTERVAL_STEPS.min(n_total - done);
+        sim.run_steps(chunk, obs)?;
+        done += chunk;
+        progress(done, n_total);
+    }
+    Ok(())
+}
+
 /// [`run`], calling `progress(steps_done, steps_total)` every [`PROGRESS_INTERVAL_STEPS`] steps
 /// and at the end (for progress bars). The callback only observes: the report is bit-identical
 /// to [`run`]'s, since running the steps in chunks is the same as running them at once.
@@ -508,6 +657,19 @@ impl Observer for EstimatorObserver {
 pub fn run_with_progress(
     spec: &RunSpec,
     progress: &(dyn Fn(u64, u64) + Sync),
+) -> Result<RunReport, TestbenchError> {
+    run_observed(spec, progress, &mut NoSignals)
+}
+
+/// [`run_with_progress`], also feeding `extra` the signals it asks for after every measured
+/// step. `extra` only observes: the report is bit-identical to [`run`]'s.
+///
+/// # Errors
+/// As [`run`]; a signal of `extra` that the diagram does not export.
+pub fn run_observed(
+    spec: &RunSpec,
+    progress: &(dyn Fn(u64, u64) + Sync),
+    extra: &mut dyn SignalObserver,
 ) -> Result<RunReport, TestbenchError> {
     let spec = &spec.with_platform(spec.platform.clone());
     check_before_run(spec)?;
@@ -542,13 +704,30 @@ pub fn run_with_progress(
     };
     let mut sim = platform.simulator(opts)?;
     sim.attach_stream(GROUND_BLOCK, Box::new(GroundStream::from_synth(synth)))?;
+    let mut extra_taps = Vec::new();
+    for sg in extra.signals() {
+        let (name, el) = sg.output();
+        let idx = diagram.output_index(name).ok_or_else(|| {
+            bad(
+                &format!("observed signal `{}`", sg.name()),
+                format!("the diagram exports no `{name}`"),
+            )
+        })?;
+        extra_taps.push((idx, el));
+    }
     let mut obs = EstimatorObserver { taps, estimators };
-    let mut done = 0u64;
-    while done < n_total {
-        let chunk = PROGRESS_INTERVAL_STEPS.min(n_total - done);
-        sim.run_steps(chunk, &mut obs)?;
-        done += chunk;
-        progress(done, n_total);
+    if extra_taps.is_empty() {
+        drive(&mut sim, n_total, &mut obs, progress)?;
+    } else {
+        let mut tapped = TappedObserver {
+            inner: obs,
+            extra,
+            values: vec![0.0; extra_taps.len()],
+            taps: extra_taps,
+            warmup_steps: n_warm,
+        };
+        drive(&mut sim, n_total, &mut tapped, progress)?;
+        obs = tapped.inner;
     }
     let measured_s = geometry.measured_s();
 
@@ -586,13 +765,7 @@ pub fn run_with_progress(
             std_error,
             predicted,
         });
-        if let (Some(full), Some(_)) = (pred.ground_full(e.signal()), e.weight(0.0)) {
-            let weighted: Vec<f64> = grid
-                .f_hz
-                .iter()
-                .zip(&full)
-                .map(|(&f, &v)| v * e.weight(f).unwrap_or(0.0) / (si * si))
-                .collect();
+        if let Some(weighted) = ground_weighted(&pred, e.as_ref()) {
             predictions.push(Prediction {
                 name: format!("{name}/ground_full_spectrum"),
                 unit: unit.clone(),
