@@ -242,23 +242,31 @@ pub fn log_binned(
         .collect()
 }
 
-/// Records δx and δy through two streaming log-frequency PSD estimators.
-struct DeltaTap {
+/// Records δx and δy of a run through two streaming log-frequency PSD estimators: hand it to
+/// `padsim_testbench::run_observed`, then to [`delta_psd_figure_from`] (a run that is made
+/// anyway, as `padsim run`'s, can draw its δ PSD so without a second run).
+pub struct DeltaRecorder {
     accs: Vec<LogPsdAccumulator>,
     bufs: Vec<Vec<f64>>,
 }
 
 const TAP_BLOCK: usize = 4096;
 
-impl DeltaTap {
-    fn new(fs_hz: f64, f_min_hz: f64) -> Result<Self> {
+impl DeltaRecorder {
+    /// A recorder for a run of `spec` (its step's rate, down to the inverse of its measured time).
+    ///
+    /// # Errors
+    /// A step or a duration the estimator cannot take.
+    pub fn for_run(spec: &RunSpec) -> Result<Self> {
+        let fs_hz = 1.0 / spec.run.step_s;
+        let f_min_hz = (1.0 / measured_s(spec)).min(0.1 * fs_hz);
         let accs = (0..2)
             .map(|_| LogPsdAccumulator::new(fs_hz, f_min_hz))
             .collect::<Result<Vec<_>, _>>()
             .context("cannot set up the PSD estimator of δ")?;
-        Ok(DeltaTap {
+        Ok(DeltaRecorder {
             accs,
-            bufs: vec![Vec::with_capacity(TAP_BLOCK); 2],
+            bufs: (0..2).map(|_| Vec::with_capacity(TAP_BLOCK)).collect(),
         })
     }
     fn flush(&mut self) {
@@ -269,7 +277,7 @@ impl DeltaTap {
     }
 }
 
-impl SignalObserver for DeltaTap {
+impl SignalObserver for DeltaRecorder {
     fn signals(&self) -> Vec<Signal> {
         vec![Signal::DeltaX, Signal::DeltaY]
     }
@@ -304,8 +312,9 @@ fn run_with_bar(
     Ok(report)
 }
 
-/// The δ PSD figure of one design (`spec` with no `[[compare]]`): a run records δ; beside its
-/// estimate the predicted seen spectrum and the site's tilt models. Also returns the run's report.
+/// The δ PSD figure of one design (`spec` with no `[[compare]]`): a run records δ
+/// ([`DeltaRecorder`]); beside its estimate the predicted seen spectrum and the site's tilt
+/// models ([`delta_psd_figure_from`]). Also returns the run's report.
 ///
 /// # Errors
 /// The run or the prediction fails; the run is too short for any 1/3-decade band.
@@ -314,16 +323,29 @@ pub fn delta_psd_figure(
     scenario: &Scenario,
     show_progress: bool,
 ) -> Result<(Figure, RunReport)> {
+    let mut rec = DeltaRecorder::for_run(spec)?;
+    let report = run_with_bar(spec, Some(&mut rec), show_progress)?;
+    Ok((delta_psd_figure_from(spec, scenario, rec)?, report))
+}
+
+/// The δ PSD figure of a run of `spec` that `recorded` observed: its estimate per 1/3-decade
+/// band (10/duration to 0.4 × the step's rate, ±1 standard error) over the predicted spectrum
+/// the run sees (folded to the step's Nyquist frequency, as the samples are), beside the site's
+/// tilt models.
+///
+/// # Errors
+/// The prediction fails; the run is too short for any 1/3-decade band.
+pub fn delta_psd_figure_from(
+    spec: &RunSpec,
+    scenario: &Scenario,
+    mut recorded: DeltaRecorder,
+) -> Result<Figure> {
     let step = spec.run.step_s;
     let fs = 1.0 / step;
     let t = measured_s(spec);
-    let mut tap = DeltaTap::new(fs, 1.0 / t)?;
-    let (report, prepared) = rayon::join(
-        || run_with_bar(spec, Some(&mut tap), show_progress),
-        || padsim_testbench::prepare(spec).context("prediction"),
-    );
-    let (report, prepared) = (report?, prepared?);
-    tap.flush();
+    let prepared = padsim_testbench::prepare(spec).context("prediction")?;
+    recorded.flush();
+    let tap = recorded;
     let (f_lo, f_hi) = (10.0 / t, 0.4 * fs);
     let bands = third_decade_bands(f_lo, f_hi);
     if bands.is_empty() {
@@ -412,7 +434,7 @@ pub fn delta_psd_figure(
                 .width(1),
         );
     }
-    Ok((fig, report))
+    Ok(fig)
 }
 
 /// |δx/θx| and |δx/(a_y/g)| of every design of the scenario (the platform, then each
@@ -568,7 +590,7 @@ fn f_times(pts: &[(f64, f64)]) -> Vec<(f64, f64)> {
 /// factor 3 each way.
 fn mass_range(f: &[f64], w: &[f64], v: &[f64]) -> (f64, f64) {
     let total: f64 = w.iter().zip(v).map(|(a, b)| a * b.max(0.0)).sum();
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return (1e-5, 100.0);
     }
     let mut acc = 0.0;

@@ -153,17 +153,21 @@ fn budget_stacks_the_sources_of_the_chosen_metric() {
 
 #[test]
 fn allan_has_the_prediction_the_run_and_the_ieee_slopes() {
-    let spec = scenario("gyro-noise.toml", Some(3000.0 + 1000.0))
+    // The noisy gyro's scenario, shortened: its Allan deviation at the taus the run can reduce.
+    let mut spec = scenario("gyro-noise.toml", Some(3000.0 + 1000.0))
         .runs()
         .remove(0);
-    // gyro-noise lists taus up to 1000 s: keep those the shortened run can reduce.
-    let mut spec = spec;
+    spec.procedure
+        .retain(|p| matches!(p, padsim_testbench::Procedure::AllanDeviation(_)));
     for p in &mut spec.procedure {
         if let padsim_testbench::Procedure::AllanDeviation(a) = p {
             a.taus_s.retain(|&t| t <= 10.0);
         }
     }
-    let fig = plot::allan_figure(&spec, &smoke(), false).unwrap();
+    let name = Scenario {
+        name: "gyro-noise.toml".into(),
+    };
+    let fig = plot::allan_figure(&spec, &name, false).unwrap();
     let texts = check_both(&fig, &tmp_dir("allan"), "allan");
     for slope in ["slope −½", "slope 0", "slope +½"] {
         assert!(

@@ -154,7 +154,7 @@ impl AxisLayout {
             .filter(|&v| v > lo && v < hi)
             .collect();
         let big = lo.abs().max(hi.abs());
-        let scientific = big >= 1e5 || big < 1e-3;
+        let scientific = !(1e-3..1e5).contains(&big);
         let decimals = if scientific {
             0
         } else {
