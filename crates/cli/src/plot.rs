@@ -73,7 +73,8 @@ pub enum PlotKind {
 /// The `padsim run` options of its figures (flattened into `RunArgs`).
 #[derive(Debug, Args)]
 pub struct RunPlotArgs {
-    /// Do not write the δ PSD and noise-budget figures into the output folder.
+    /// Do not write the figures that -o writes beside report.json (delta-psd.png, the δ PSD from
+    /// a second run of the platform, and budget-<METRIC>.png, one noise budget per metric).
     #[arg(long = "no-plots", action = clap::ArgAction::SetFalse)]
     pub plots: bool,
 }

@@ -404,6 +404,9 @@ pub fn render_png(fig: &Figure) -> Result<Vec<u8>, PlotError> {
         let mut enc = png::Encoder::new(&mut out, w, h);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
+        // A figure is mostly flat colour: the best deflate and per-row filters make it ~5× smaller.
+        enc.set_compression(png::Compression::Best);
+        enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
         let mut wr = enc
             .write_header()
             .map_err(|e| PlotError::Png(e.to_string()))?;

@@ -21,6 +21,11 @@
 //!   ground and disturbances as exported inputs.
 //! - [`budget()`] ([`Budget`]): each source's share of each metric, per Table I band and in
 //!   total, from the frequency domain; `run.sources` runs the time-domain side.
+//!   [`budget_with_spectra`] adds each share's spectrum ([`BudgetSpectra`]).
+//! - For figures and other consumers: [`run_observed`] hands a [`SignalObserver`] the signals
+//!   it names after every measured step (the report unchanged); [`ground_response`] is the
+//!   linearised diagram's response from a ground channel to a signal; [`predicted_bands`] the
+//!   Table I bands a run would report, without the run.
 //! - [`predict`](mod@predict): error spectra of a linear diagram driven by independent sources,
 //!   what a finite, sampled run can show of them, and the standard error of a run's rms.
 //!
