@@ -139,10 +139,17 @@ pub fn write_run_plots(
     let (fig, _) = delta_psd_figure(&platform, &scenario, true)?;
     let mut written = vec![dir.join("delta-psd.png")];
     padsim_plot::write(&fig, &written[0])?;
-    for (metric, fig) in budget_figures(&platform, &scenario, None)? {
-        let path = dir.join(format!("budget-{}.png", file_stem(&metric)));
-        padsim_plot::write(&fig, &path)?;
-        written.push(path);
+    if padsim_testbench::is_linear(&platform) {
+        for (metric, fig) in budget_figures(&platform, &scenario, None)? {
+            let path = dir.join(format!("budget-{}.png", file_stem(&metric)));
+            padsim_plot::write(&fig, &path)?;
+            written.push(path);
+        }
+    } else {
+        eprintln!(
+            "plotting: `{}` is not linear: no noise budget to draw",
+            platform.platform.name()
+        );
     }
     let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
     eprintln!("figures written: {}", names.join(", "));
@@ -345,6 +352,8 @@ pub fn delta_psd_figure_from(
     let fs = 1.0 / step;
     let t = measured_s(spec);
     let prepared = padsim_testbench::prepare(spec).context("prediction")?;
+    // A nonlinear diagram's run has no prediction (as in its report): the run and the ground only.
+    let linear = padsim_testbench::is_linear(spec);
     recorded.flush();
     let tap = recorded;
     let (f_lo, f_hi) = (10.0 / t, 0.4 * fs);
@@ -362,7 +371,16 @@ pub fn delta_psd_figure_from(
         Axis::new("frequency", "Hz"),
         Axis::new("PSD of δ", "arcsec²/Hz"),
     )
-    .subtitle(format!("{}: {}", scenario.name, run_line(spec)));
+    .subtitle(format!(
+        "{}: {}{}",
+        scenario.name,
+        run_line(spec),
+        if linear {
+            ""
+        } else {
+            "; nonlinear: no prediction"
+        }
+    ));
     let pred = &prepared.pred;
     for (k, (signal, axis)) in [
         (Signal::DeltaX, "δx (about north)"),
@@ -384,7 +402,7 @@ pub fn delta_psd_figure_from(
             pts.push(((f1 * f2).sqrt(), est));
             bars.push((est / r, est * r));
         }
-        if let Some(seen) = pred.seen_total(signal) {
+        if let Some(seen) = pred.seen_total(signal).filter(|_| linear) {
             let (ff, ww, pp) = fold_to_baseband(&pred.grid.f_hz, &pred.grid.weight, &seen, step);
             let line: Vec<(f64, f64)> = log_binned(&ff, &ww, &pp, lo, hi, 20.0)
                 .into_iter()
@@ -613,16 +631,22 @@ fn mass_range(f: &[f64], w: &[f64], v: &[f64]) -> (f64, f64) {
 
 const ALLAN_PREFIX: &str = "allan-deviation/tau_";
 
+/// The longest τ of an Allan figure, in steps (the predicted curve's estimators then hold about
+/// 80 MB of running sums).
+const MAX_CURVE_TAU_STEPS: f64 = 1e6;
+
 /// The Allan deviation figure of one design: the predicted curve at ten τ per decade (from the
-/// step to a twentieth of the measured time) and the run's `allan-deviation` points (± their
-/// standard error), with the IEEE 952 slopes.
+/// step to a twentieth of the measured time, at most 1e6 steps) and the run's `allan-deviation`
+/// points (± their standard error), with the IEEE 952 slopes.
 ///
 /// # Errors
 /// The run or the prediction fails.
 pub fn allan_figure(spec: &RunSpec, scenario: &Scenario, show_progress: bool) -> Result<Figure> {
     let step = spec.run.step_s;
     let t = measured_s(spec);
-    let tau_max = t / 20.0;
+    // τ up to a twentieth of the record (as the procedure allows), and at most
+    // MAX_CURVE_TAU_STEPS steps: each estimator holds 2τ/h running sums, ~80·m bytes in all.
+    let tau_max = (t / 20.0).min(MAX_CURVE_TAU_STEPS * step);
     let mut ms: Vec<u64> = Vec::new();
     let (k0, k1) = (
         (10.0 * step.log10()).ceil() as i64,

@@ -283,3 +283,24 @@ fn run_writes_its_figures_unless_told_not_to() {
     let quiet = tmp_dir("run-no-plots");
     assert_eq!(run(&quiet, &["--no-plots"]), ["report.json"]);
 }
+
+#[test]
+fn a_nonlinear_design_gets_its_delta_psd_without_a_prediction_and_no_budget() {
+    // A quantising vial: the run has no prediction, so neither has the figure.
+    let mut spec = scenario("smoke.toml", Some(400.0)).runs().remove(0);
+    let padsim_platforms::Design::MitLevelVial(p) = &mut spec.platform else {
+        unreachable!("smoke.toml's platform")
+    };
+    p.vial.resolution_arcsec = 0.1;
+    assert!(!padsim_testbench::is_linear(&spec));
+    let dir = tmp_dir("nonlinear");
+    plot::write_run_plots(&spec, None, &dir, &plot::RunPlotArgs { plots: true }).unwrap();
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, ["delta-psd.png"]);
+    let (fig, _) = plot::delta_psd_figure(&spec, &smoke(), false).unwrap();
+    assert!(fig.series.iter().all(|s| !s.label.contains("predicted")));
+    assert!(fig.series.iter().any(|s| s.label.contains("run")));
+}
