@@ -21,6 +21,11 @@
 //!   ground and disturbances as exported inputs.
 //! - [`budget()`] ([`Budget`]): each source's share of each metric, per Table I band and in
 //!   total, from the frequency domain; `run.sources` runs the time-domain side.
+//!   [`budget_with_spectra`] adds each share's spectrum ([`BudgetSpectra`]).
+//! - For figures and other consumers: [`run_observed`] hands a [`SignalObserver`] the signals
+//!   it names after every measured step (the report unchanged); [`ground_response`] is the
+//!   linearised diagram's response from a ground channel to a signal; [`predicted_bands`] the
+//!   Table I bands a run would report, without the run.
 //! - [`predict`](mod@predict): error spectra of a linear diagram driven by independent sources,
 //!   what a finite, sampled run can show of them, and the standard error of a run's rms.
 //!
@@ -50,7 +55,7 @@ mod run;
 pub mod spec;
 pub mod stats;
 
-pub use budget::{Budget, MetricBudget, Share, budget};
+pub use budget::{Budget, BudgetSpectra, MetricBudget, Share, budget, budget_with_spectra};
 pub use instrument::{
     AccelUnderTest, CaseAxes, GyroUnderTest, INDICATED_ERROR_OUTPUT, INSTRUMENT_INPUT_OUTPUT,
     Instrument, InstrumentDef, MILLIDEG_PER_HR_RAD_S, quiet_gyro,
@@ -58,8 +63,9 @@ pub use instrument::{
 pub use procedure::{Estimator, Procedure, ProcedureDef, RunGeometry, Signal};
 pub use report::{BandRow, BandTable, Metric, Prediction, RunMetadata, RunReport};
 pub use run::{
-    DesignPrediction, PROGRESS_INTERVAL_STEPS, Source, band_table, build_diagram, check_before_run,
-    is_linear, predict, run, run_with_progress,
+    DesignPrediction, PROGRESS_INTERVAL_STEPS, Prepared, SignalObserver, Source, band_table,
+    build_diagram, check_before_run, ground_response, is_linear, predict, predicted_bands, prepare,
+    run, run_observed, run_with_progress,
 };
 pub use spec::{
     ChannelOverride, ChannelOverrides, IntegratorName, LogSpec, RunSettings, RunSpec, SiteSpec,
