@@ -9,6 +9,7 @@
 //! - `padsim run`: the main job — a platform design on a site with an instrument under test,
 //!   reduced by a test procedure ([`run`]).
 //! - `padsim analyze`: predictions and the noise budget of a scenario ([`analyze`]).
+//! - `padsim paper`: the note's quantitative results reproduced, row by row ([`paper`]).
 //! - `padsim synth`: ground-motion synthesis to CSV ([`synth`]).
 //! - `padsim psd`: PSD estimate of a CSV signal per 1/3-decade band beside a model ([`psd`]).
 //! - `padsim list-psds`: the built-in PSD models.
@@ -20,6 +21,7 @@ use clap::{Parser, Subcommand};
 pub mod analyze;
 pub mod csv;
 pub mod output;
+pub mod paper;
 pub mod psd;
 pub mod run;
 pub mod synth;
@@ -42,6 +44,10 @@ pub enum Command {
     /// Predict a scenario's metrics and its noise budget (each source's share of each metric, per
     /// Table I band and in total) without a time-domain run; --simulate adds the one-source runs.
     Analyze(analyze::AnalyzeArgs),
+    /// Reproduce the note's quantitative results (Table I, eqs. 3, 7-11, 22, 32-33, 46-49,
+    /// 71-75, Figures 8, 14, 15, 17, 19): the printed value, padsim's prediction and its
+    /// simulation, a verdict; and which weighting gives which Table I. Prints Markdown.
+    Paper(paper::PaperArgs),
     /// Synthesise ground motion (one channel from a PSD model, or the six channels of a site) to CSV.
     Synth(synth::SynthArgs),
     /// Estimate the PSD of a CSV signal per 1/3-decade band, optionally beside a model.
@@ -67,6 +73,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Run(a) => run::run(a),
         Command::Analyze(a) => analyze::run(a),
+        Command::Paper(a) => paper::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Psd(a) => psd::run(a),
         Command::ListPsds => {

@@ -22,7 +22,11 @@
 //! - [`budget()`] ([`Budget`]): each source's share of each metric, per Table I band and in
 //!   total, from the frequency domain; `run.sources` runs the time-domain side.
 //! - [`predict`](mod@predict): error spectra of a linear diagram driven by independent sources,
-//!   what a finite, sampled run can show of them, and the standard error of a run's rms.
+//!   what a finite, sampled run can show of them, and the standard error of a run's rms;
+//!   [`linear_view`] (the linearised diagram as the prediction sees it) and
+//!   [`ground_full_spectra`] (every metric over the site models' whole spectrum, no run).
+//! - [`paper`]: the note's quantitative results reproduced, one [`paper::PaperRow`] per printed
+//!   value (`padsim paper`, docs/paper.md).
 //!
 //! ```
 //! use padsim_testbench::{RunSpec, run};
@@ -43,6 +47,7 @@
 
 pub mod budget;
 pub mod instrument;
+pub mod paper;
 pub mod predict;
 pub mod procedure;
 pub mod report;
@@ -58,8 +63,9 @@ pub use instrument::{
 pub use procedure::{Estimator, Procedure, ProcedureDef, RunGeometry, Signal};
 pub use report::{BandRow, BandTable, Metric, Prediction, RunMetadata, RunReport};
 pub use run::{
-    DesignPrediction, PROGRESS_INTERVAL_STEPS, Source, band_table, build_diagram, check_before_run,
-    is_linear, predict, run, run_with_progress,
+    DesignPrediction, FullSpectrum, LinearView, PROGRESS_INTERVAL_STEPS, Source, band_table,
+    build_diagram, check_before_run, ground_full_spectra, is_linear, linear_view, predict, run,
+    run_with_progress,
 };
 pub use spec::{
     ChannelOverride, ChannelOverrides, IntegratorName, LogSpec, RunSettings, RunSpec, SiteSpec,

@@ -140,19 +140,42 @@ fn sum_sources(by: &[Vec<f64>]) -> Vec<f64> {
     t
 }
 
-/// Linearise the spec's diagram (ground and disturbances as exported inputs) and evaluate the
-/// spectrum of every exported [`Signal`] from every source, for the site's models and for the
-/// synthesis `synth` (whose rate and target spectra define what a run sees), on a grid with
-/// `breakpoints` added (the estimators' oscillations).
+/// The spec's diagram linearised as the prediction sees it: its linear model, the error spectrum
+/// of every exported [`Signal`] from every source (the six ground channels in
+/// `padsim_ground::Channel::ALL` order, then each disturbance), and where each source enters.
+#[derive(Clone, Debug)]
+pub struct LinearView {
+    /// The diagram's linear model (all exported inputs and outputs).
+    pub model: padsim_dynamics::LinearModel,
+    /// The error spectrum of the exported signals (rows in [`LinearView::signals`] order, one
+    /// column per source).
+    pub spectrum: ErrorSpectrum,
+    /// Per source, its input columns in [`LinearView::model`] (an angular ground channel also
+    /// has a rate column: the transfer of the channel is `H_value + s·H_rate`).
+    pub columns: Vec<ChannelInputs>,
+    /// The sources, ground channels first.
+    pub sources: Vec<Source>,
+    /// The exported signals, each with its output row in [`LinearView::model`].
+    pub signals: Vec<(Signal, usize)>,
+    /// The disturbances' noise processes (sources after the ground channels, in order).
+    pub processes: Vec<Arc<dyn NoiseProcess>>,
+}
+
+impl LinearView {
+    /// The transfer `T(j2πf)` from source `source` (SI) to `signal` (SI), as the prediction
+    /// weights it; `None` if the diagram does not export `signal`.
+    pub fn transfer(&self, signal: Signal, source: usize, f_hz: f64) -> Option<Complex<f64>> {
+        let o = self.signals.iter().position(|(s, _)| *s == signal)?;
+        Some(self.spectrum.transfer(o, source, f_hz))
+    }
+}
+
+/// Linearise the spec's diagram with its ground and disturbances as exported inputs
+/// ([`LinearView`]), the site's models as the ground channels' spectra.
 ///
 /// # Errors
 /// Bad parameters; linearisation failures.
-pub fn predict(
-    spec: &RunSpec,
-    site: &Site,
-    synth: &GroundSynth,
-    breakpoints: &[f64],
-) -> Result<DesignPrediction, TestbenchError> {
+pub fn linear_view(spec: &RunSpec, site: &Site) -> Result<LinearView, TestbenchError> {
     let pd = build_diagram(spec, GroundEntry::Exported)?;
     let lm = linearize(&pd.diagram, &pd.operating_point())?;
     let diagram = &pd.diagram;
@@ -211,18 +234,49 @@ pub fn predict(
         });
     }
     let mut outputs = Vec::new();
-    let mut present = Vec::new();
+    let mut signals = Vec::new();
     for s in Signal::ALL {
         let (name, el) = s.output();
         if let Some(off) = offset_of(&out_names, |x| diagram.output_size(x), name) {
             outputs.push((s.name().to_string(), off + el));
-            present.push(s);
+            signals.push((s, off + el));
         }
     }
-    let es = ErrorSpectrum::new(&lm, channels, &outputs);
+    let columns = channels.iter().map(|(c, _)| *c).collect();
+    let spectrum = ErrorSpectrum::new(&lm, channels, &outputs);
+    Ok(LinearView {
+        model: lm,
+        spectrum,
+        columns,
+        sources,
+        signals,
+        processes: pd.disturbances.iter().map(|d| d.process.clone()).collect(),
+    })
+}
+
+/// Linearise the spec's diagram (ground and disturbances as exported inputs) and evaluate the
+/// spectrum of every exported [`Signal`] from every source, for the site's models and for the
+/// synthesis `synth` (whose rate and target spectra define what a run sees), on a grid with
+/// `breakpoints` added (the estimators' oscillations).
+///
+/// # Errors
+/// Bad parameters; linearisation failures.
+pub fn predict(
+    spec: &RunSpec,
+    site: &Site,
+    synth: &GroundSynth,
+    breakpoints: &[f64],
+) -> Result<DesignPrediction, TestbenchError> {
+    let LinearView {
+        spectrum: es,
+        sources,
+        signals,
+        processes,
+        ..
+    } = linear_view(spec, site)?;
+    let present: Vec<Signal> = signals.iter().map(|(s, _)| *s).collect();
+    let step_s = spec.run.step_s;
     let zoh = es.zoh(step_s);
-    let processes: Vec<Arc<dyn NoiseProcess>> =
-        pd.disturbances.iter().map(|d| d.process.clone()).collect();
     let nyquist_step = 0.5 / step_s;
 
     let fs = synth.rate_hz();
@@ -313,6 +367,80 @@ pub fn band_table(grid: &SpectralGrid, signal: &str, unit: &str, psd: &[f64]) ->
         rows,
         total_rms: total.sqrt(),
     }
+}
+
+/// The ground's full spectrum of estimator `e`'s signal through its weight, in the reported
+/// unit²/Hz at the grid nodes (`None` where the estimator has no weight or the diagram does not
+/// export its signal): what [`RunReport::bands`] and the `ground_full_spectrum` predictions
+/// integrate.
+fn ground_full_weighted(pred: &DesignPrediction, e: &dyn Estimator) -> Option<Vec<f64>> {
+    let full = pred.ground_full(e.signal())?;
+    e.weight(0.0)?;
+    let si = e.unit().1;
+    Some(
+        pred.grid
+            .f_hz
+            .iter()
+            .zip(&full)
+            .map(|(&f, &v)| v * e.weight(f).unwrap_or(0.0) / (si * si))
+            .collect(),
+    )
+}
+
+/// One metric's ground share over the site models' whole spectrum, weighted by its estimator
+/// (the reported unit²/Hz at the nodes of the prediction's grid): [`ground_full_spectra`].
+#[derive(Clone, Debug)]
+pub struct FullSpectrum {
+    /// Metric name (as in a run report).
+    pub metric: String,
+    /// Reported unit.
+    pub unit: String,
+    /// The prediction's grid.
+    pub grid: SpectralGrid,
+    /// The weighted spectrum at the grid's nodes (unit²/Hz).
+    pub weighted: Vec<f64>,
+}
+
+impl FullSpectrum {
+    /// `∫_{f1}^{f2}` of the weighted spectrum (unit²): the metric's mean square from that band,
+    /// `f1`, `f2` breakpoints of the grid (the Table I band edges, the ground stream's and the
+    /// step's Nyquist frequencies are).
+    pub fn mean_square(&self, f1_hz: f64, f2_hz: f64) -> f64 {
+        self.grid.integrate(&self.weighted, f1_hz, f2_hz)
+    }
+    /// The metric over the whole grid (the `ground_full_spectrum` prediction of a run).
+    pub fn total_rms(&self) -> f64 {
+        self.grid.integrate_all(&self.weighted).max(0.0).sqrt()
+    }
+    /// The Table I band table (as [`RunReport::bands`]).
+    pub fn bands(&self) -> BandTable {
+        band_table(&self.grid, &self.metric, &self.unit, &self.weighted)
+    }
+}
+
+/// Every metric's ground share over the site models' whole spectrum ([`FullSpectrum`]), from the
+/// frequency domain alone (no time-domain run): the same values as a run's
+/// `…/ground_full_spectrum` predictions and band tables.
+///
+/// # Errors
+/// As [`check_before_run`] and the prediction.
+pub fn ground_full_spectra(spec: &RunSpec) -> Result<Vec<FullSpectrum>, TestbenchError> {
+    let spec = &spec.with_platform(spec.platform.clone());
+    check_before_run(spec)?;
+    let Prepared {
+        estimators, pred, ..
+    } = prepare(spec)?;
+    Ok(estimators
+        .iter()
+        .filter_map(|e| {
+            ground_full_weighted(&pred, e.as_ref()).map(|weighted| FullSpectrum {
+                metric: e.name(),
+                unit: e.unit().0,
+                grid: pred.grid.clone(),
+                weighted,
+            })
+        })
+        .collect())
 }
 
 /// Whether the spec's diagram is linear in the sense the prediction needs: the design's and the
@@ -586,13 +714,7 @@ pub fn run_with_progress(
             std_error,
             predicted,
         });
-        if let (Some(full), Some(_)) = (pred.ground_full(e.signal()), e.weight(0.0)) {
-            let weighted: Vec<f64> = grid
-                .f_hz
-                .iter()
-                .zip(&full)
-                .map(|(&f, &v)| v * e.weight(f).unwrap_or(0.0) / (si * si))
-                .collect();
+        if let Some(weighted) = ground_full_weighted(&pred, e.as_ref()) {
             predictions.push(Prediction {
                 name: format!("{name}/ground_full_spectrum"),
                 unit: unit.clone(),

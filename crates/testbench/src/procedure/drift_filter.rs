@@ -103,6 +103,11 @@ impl DriftFilterEstimator {
         }
     }
 
+    /// The filter's current output `y[n]` (SI), after the last [`Estimator::observe`].
+    pub fn output(&self) -> f64 {
+        self.y
+    }
+
     /// `|G(f)|²`, the recursion's power response at `f_hz`.
     pub fn power_response(&self, f_hz: f64) -> f64 {
         let w = 2.0 * std::f64::consts::PI * f_hz * self.run.step_s;
