@@ -33,8 +33,12 @@ pub fn run(a: PaperArgs) -> Result<()> {
     let mut parts: Vec<Result<Vec<PaperRow>>> = SECTIONS
         .par_iter()
         .map(|s| {
+            let t0 = std::time::Instant::now();
             let r = (s.compute)().with_context(|| format!("section `{}`", s.name));
             bar.inc(1);
+            bar.suspend(|| {
+                eprintln!("{}: {:.1} s", s.name, t0.elapsed().as_secs_f64())
+            });
             r
         })
         .collect();

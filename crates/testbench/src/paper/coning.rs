@@ -34,7 +34,8 @@ const EPS_RAD: f64 = 1e-8;
 ///   `A_OA = b sin ωt + e cos ωt`, `A_IA = c sin ωt + f cos ωt` — and ω.
 /// - Equation: the angles are a rotation vector `φ` in the right-handed frame (IA, SRA, OA);
 ///   the body rates are exact, `ω = J_r(φ)·φ̇` with the right Jacobian
-///   `J_r = I − (1 − cos|φ|)/|φ|²·[φ]× + (|φ| − sin|φ|)/|φ|³·[φ]×²`.
+///   `J_r = I − (1 − cos|φ|)/|φ|²·[φ]× + (|φ| − sin|φ|)/|φ|³·[φ]×²`, its coefficients
+///   evaluated without cancellation ([`one_minus_cos_over_sq`], [`x_minus_sin_over_cube`]).
 #[derive(Clone, Debug)]
 struct ConingDrive {
     v: [f64; 6],
@@ -59,15 +60,32 @@ impl Block for ConingDrive {
             w * (b * co - e * s),
         );
         let th = p.norm();
-        let r = if th < 1e-300 {
-            pd
-        } else {
-            let k = p.cross_matrix();
-            let j = Matrix3::identity() - (1.0 - th.cos()) / (th * th) * k
-                + (th - th.sin()) / (th * th * th) * k * k;
-            j * pd
-        };
+        let k = p.cross_matrix();
+        let j = Matrix3::identity() - one_minus_cos_over_sq(th) * k + x_minus_sin_over_cube(th) * k * k;
+        let r = j * pd;
         y.port(0).copy_from_slice(&[r[0], r[2], r[1]]);
+    }
+}
+
+/// `(1 − cos x)/x²`, as `½·(sin(x/2)/(x/2))²`: the direct form loses every digit for the
+/// vibration's `x ~ 1e-8` (`1 − cos x` rounds to 0), which would drop the case's own coning
+/// (eq. 13) from the body rates.
+fn one_minus_cos_over_sq(x: f64) -> f64 {
+    let h = 0.5 * x;
+    if h.abs() < 1e-8 {
+        0.5
+    } else {
+        0.5 * (h.sin() / h).powi(2)
+    }
+}
+
+/// `(x − sin x)/x³`, by its series below 1e-2 (where the direct form cancels).
+fn x_minus_sin_over_cube(x: f64) -> f64 {
+    if x.abs() < 1e-2 {
+        let x2 = x * x;
+        1.0 / 6.0 - x2 / 120.0 + x2 * x2 / 5040.0
+    } else {
+        (x - x.sin()) / (x * x * x)
     }
 }
 
@@ -275,6 +293,58 @@ pub fn rows() -> Result<Vec<PaperRow>, TestbenchError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn jacobian_coefficients_keep_their_digits_at_small_angles() {
+        for x in [1e-9, 1e-8, 3e-5, 5e-3, 1e-2, 0.3, 1.0] {
+            // Series to five terms as the reference.
+            let x2: f64 = x * x;
+            let a = 0.5 - x2 / 24.0 + x2 * x2 / 720.0 - x2 * x2 * x2 / 40320.0;
+            let b = 1.0 / 6.0 - x2 / 120.0 + x2 * x2 / 5040.0 - x2 * x2 * x2 / 362880.0;
+            assert!((one_minus_cos_over_sq(x) / a - 1.0).abs() < 1e-9, "{x}");
+            assert!((x_minus_sin_over_cube(x) / b - 1.0).abs() < 1e-9, "{x}");
+        }
+    }
+
+    #[test]
+    fn case_coning_of_the_drive_is_eq13() {
+        // The case's own rectified rate about IA (eq. 13): mean A_OA·dA_SRA/dt = −b·d·ω/2 for
+        // a = 0, whatever the float. The drive's body rates must carry it at ε = 1e-8.
+        let (b, d, w) = (0.6e-8, 0.8e-8, 2.0 * PI);
+        let drive = ConingDrive {
+            v: [0.0, b, 0.0, d, 0.0, 0.0],
+            w,
+        };
+        let n = 10_000;
+        let mut sum = 0.0;
+        for k in 0..n {
+            let t = k as f64 / n as f64;
+            let signals = [0.0; 0];
+            let cx = Ctx {
+                t_s: t,
+                step: 0,
+                h_s: 1e-4,
+                seed: padsim_random::StreamSeed::new(0, "drive"),
+                xc: &[],
+                xd: &[],
+                stream: None,
+                signals: &signals,
+                input_slots: &[],
+            };
+            let mut out = [0.0; 3];
+            let offsets = [0, 3];
+            drive.outputs(
+                &cx,
+                &mut Outputs {
+                    data: &mut out,
+                    offsets: &offsets,
+                },
+            );
+            sum += out[0];
+        }
+        let want = -b * d * w / 2.0;
+        assert!((sum / n as f64 / want - 1.0).abs() < 1e-6, "{} vs {want}", sum / n as f64);
+    }
 
     #[test]
     fn worst_orientation_attains_eq32() {

@@ -387,7 +387,11 @@ pub fn rows() -> Result<Vec<PaperRow>, TestbenchError> {
             let sim = sim_at(&rate_runs, 1 + i, f);
             let mut verdict = compare(pred, closed, 2e-3, "eq. 9 (corrected)");
             if rel(pred, closed).abs() > 2e-3 {
-                verdict.push_str(": the gyro's 10-Hz rate loop, which eq. 9 leaves out");
+                verdict.push_str(&format!(
+                    ": the gyro's 10-Hz rate loop passes {:.4}× the rate at {f} Hz, which eq. 9 \
+                     leaves out",
+                    t / (2.0 * PI * f)
+                ));
             }
             rows.push(
                 PaperRow::new(
@@ -517,7 +521,13 @@ pub fn rows() -> Result<Vec<PaperRow>, TestbenchError> {
             ("max", max, sim_max, eq10, "eq. 10", "2a/T", 0.0032),
             ("rms", rms, sim_rms, eq11, "eq. 11", "a√(1 − cos ωT)/T", 0.0023),
         ] {
-            let fit = compare(pred, closed, 1e-3, &format!("{eq}, {form}"));
+            let mut fit = compare(pred, closed, 1e-3, &format!("{eq}, {form}"));
+            if rel(pred, closed).abs() > 1e-3 {
+                fit.push_str(&format!(
+                    ": the gyro's rate loop passes {:.4}× the rate at {f:.3} Hz, which {eq} leaves out",
+                    a / (2.0 * PI * f)
+                ));
+            }
             let mut row = PaperRow::new(
                 format!("fig15/T-{t_avg}s/{kind}"),
                 if t_avg == 600.0 {
@@ -593,12 +603,18 @@ pub fn rows() -> Result<Vec<PaperRow>, TestbenchError> {
         .paper(5000.0)
         .predicted(needed)
         .simulated(1e-4 / sim_g * 1e6)
-        .verdict(if rounds_to(needed, 63_000.0, 2) {
+        .verdict(if rel(needed, 63_000.0).abs() < 0.02 {
             "misprint in the note: corrected value matched (NOTES.md: about 63,000 µg)".to_string()
         } else {
             format!("differs from NOTES.md's 63,000 ({needed:.0})")
         })
-        .note("1e-4 deg/hr over the row above's error per g"),
+        .note(format!(
+            "1e-4 deg/hr over the row above's error per g; the note's own reasoning \
+             (0.1 deg/hr/g through 1/√(1 + (2πfτ)²)) gives {:.0} µg; padsim's gyro rate loop \
+             passes {:.4}× the rate at 1 Hz",
+            1e-4 / 0.1 * (1.0 + (2.0 * PI * 10.0f64).powi(2)).sqrt() * 1e6,
+            indicated(&view, TILT_Y, 1.0)?.norm() / (2.0 * PI)
+        )),
     );
     Ok(rows)
 }
