@@ -7,6 +7,8 @@ mod e2e {
     pub mod budget;
     pub mod drift_test;
     pub mod mit_response;
+    pub mod paper;
+    pub mod pins;
     pub mod scenarios;
     pub mod spec_and_determinism;
     pub mod threshold;

@@ -1,0 +1,443 @@
+//! Independent pins, not only self-consistency:
+//!
+//! - every design's transfer from every ground channel (acceleration, tilt, tilt rate through the
+//!   case geometry, azimuth) to δ and to the gyro's indicated error, against closed forms written
+//!   here from the physics — one function per design ([`closed_form`]);
+//! - the full-spectrum totals of the Table I study (four τ) and of the accelerometer study
+//!   (T = 5 s, 50 s) against `tools/pins/pins.json`, computed outside padsim by
+//!   `tools/pins/pins.py` (numpy/scipy, hand-written transfer functions and spectra);
+//! - each procedure's `std_error` against the scatter of its metric over independent seeds
+//!   (a χ² bound from the number of seeds).
+
+use std::f64::consts::PI;
+
+use nalgebra::Complex;
+use padsim_dynamics::frequency_response;
+use padsim_platforms::frame::{EARTH_RATE_RAD_S, STANDARD_GRAVITY_M_S2};
+use padsim_platforms::{Design, MitLevelVialParams};
+use padsim_testbench::procedure::{
+    AllanParams, BlockAverageParams, DriftFilterParams, PlatformErrorParams,
+};
+use padsim_testbench::{
+    Procedure, RunSpec, Signal, ground_full_spectra, linear_view, paper, quiet_gyro, run,
+};
+
+type C = Complex<f64>;
+
+// ---------------------------------------------------------------------------------------------
+// Closed forms
+// ---------------------------------------------------------------------------------------------
+
+/// One input column of the ground bus: an acceleration (x north, y east, z down), a rotation
+/// (tilt about north, tilt about east, azimuth) or that rotation's rate.
+#[derive(Clone, Copy, Debug)]
+enum Input {
+    Accel(usize),
+    Angle(usize),
+    AngleRate(usize),
+}
+
+/// The top stage's motion per unit of one input column at `s = j2πf`: attitude (rad) and rate
+/// (rad/s), each about north, east, down.
+#[derive(Clone, Copy, Debug)]
+struct Top {
+    att: [C; 3],
+    rate: [C; 3],
+}
+
+const ZERO: C = C::new(0.0, 0.0);
+const ONE: C = C::new(1.0, 0.0);
+
+impl Top {
+    fn still() -> Top {
+        Top {
+            att: [ZERO; 3],
+            rate: [ZERO; 3],
+        }
+    }
+    fn plus_scaled(self, k: C, o: Top) -> Top {
+        let mut t = self;
+        for i in 0..3 {
+            t.att[i] += k * o.att[i];
+            t.rate[i] += k * o.rate[i];
+        }
+        t
+    }
+}
+
+/// A design's closed form: how a unit of one ground input column moves its top stage.
+type ClosedForm = fn(Input, C) -> Top;
+
+/// The closed form of each design. A new design adds one function here.
+fn closed_form(design: &str) -> Option<ClosedForm> {
+    match design {
+        "bare-floor" => Some(bare_floor),
+        "mit-level-vial" => Some(mit_level_vial),
+        _ => None,
+    }
+}
+
+/// `bare-floor`: the instrument bolted to the ground; the top stage is the ground.
+fn bare_floor(input: Input, _s: C) -> Top {
+    let mut t = Top::still();
+    match input {
+        Input::Accel(_) => {}
+        Input::Angle(k) => t.att[k] = ONE,
+        Input::AngleRate(k) => t.rate[k] = ONE,
+    }
+    t
+}
+
+/// `mit-level-vial` (defaults): per leveling axis a level vial `τ₁v̇ + v = δ + a_app/g` drives
+/// the drive `(I/C)φ̈ + φ̇ = K·v`, and the platform is `δ = θ − φ`. With `L = s(1 + τ₁s)(1 +
+/// (I/C)s)`: `φ = K(θ + a_app/g)/(L + K)`, so `δ/θ = L/(L + K)` and `δ/a_app = −K/(g(L + K))`.
+/// The vial sensing tilt about north lies along east and reads `a_app = −a_east`; the one
+/// sensing tilt about east reads `a_app = +a_north`. The platform's rate is the ground's rate
+/// minus `sφ`; the azimuth follows the ground.
+fn mit_level_vial(input: Input, s: C) -> Top {
+    let p = MitLevelVialParams::default();
+    let (t1, tc, k) = (
+        p.vial.time_constant_s,
+        p.inertia_over_damping_s,
+        p.loop_gain_per_s,
+    );
+    let l = s * (ONE + s * t1) * (ONE + s * tc);
+    let phi_per_apparent = C::new(k, 0.0) / (l + k); // φ per unit of θ + a_app/g
+    let g = STANDARD_GRAVITY_M_S2;
+    let mut t = Top::still();
+    match input {
+        Input::Angle(a) if a < 2 => {
+            t.att[a] = ONE - phi_per_apparent;
+            t.rate[a] = -s * phi_per_apparent;
+        }
+        Input::Angle(_) => t.att[2] = ONE,
+        Input::AngleRate(a) => t.rate[a] = ONE,
+        Input::Accel(a) => {
+            // a_east feeds the north-axis loop with a_app = −a_east; a_north the east-axis loop.
+            let (axis, sign) = match a {
+                1 => (0, -1.0),
+                0 => (1, 1.0),
+                _ => return t,
+            };
+            let phi = phi_per_apparent * (sign / g);
+            t.att[axis] = -phi;
+            t.rate[axis] = -s * phi;
+        }
+    }
+    t
+}
+
+/// The gyro under test (input axis east, output axis down, spin reference axis south; the
+/// default quiet rate-integrating gyro in its rate loop) at latitude `lat_rad`: its indicated
+/// error per unit of the top stage's motion `top`.
+///
+/// The case senses `ω_i = (e_i × Ω)·θ + e_i·ω` about each axis `e_i` (a case axis tilted by θ
+/// points along `e_i + θ × e_i`), Ω = ω_E(cos λ, 0, −sin λ). The float (Figure 16 with a
+/// torque-to-balance loop `ω_tg = k_p·θ_f + k_d·θ̇_f`, `k_p = τω_n²/h`,
+/// `k_d = (2ζω_nτ − 1)/h`): `τθ̈_f + (1 + hk_d)θ̇_f + h(k_p − ω_SRA,0)θ_f = hω_IA − τω̇_OA`,
+/// where `ω_SRA,0 = SRA·Ω` is the nominal rate about the spin axis that the float angle turns
+/// into the input axis (eq. 15); the reading is `ω_tg`.
+fn gyro_indicated(top: &Top, lat_rad: f64, s: C) -> C {
+    let g = quiet_gyro();
+    let (tau, h) = (g.time_constant_s, g.gain);
+    let wn = 2.0 * PI * g.loop_natural_freq_hz;
+    let kp = tau * wn * wn / h;
+    let kd = (2.0 * g.loop_damping_ratio * wn * tau - 1.0) / h;
+    let axes = [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [-1.0, 0.0, 0.0]]; // IA, OA, SRA
+    let om = [
+        EARTH_RATE_RAD_S * lat_rad.cos(),
+        0.0,
+        -EARTH_RATE_RAD_S * lat_rad.sin(),
+    ];
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
+    let rate = |e: [f64; 3]| {
+        let k = cross(e, om);
+        (0..3).fold(ZERO, |acc, j| acc + top.att[j] * k[j] + top.rate[j] * e[j])
+    };
+    let (w_ia, w_oa) = (rate(axes[0]), rate(axes[1]));
+    let w_sra0: f64 = (0..3).map(|j| axes[2][j] * om[j]).sum();
+    let theta = (w_ia * h - s * w_oa * tau) / (s * s * tau + s * (1.0 + h * kd) + h * (kp - w_sra0));
+    theta * (s * kd + kp)
+}
+
+/// Frequencies of the comparison (Hz): the slow tilts, the MIT loop's resonance, the gyro loop.
+const FREQS_HZ: [f64; 7] = [1e-5, 1e-3, 0.0118, 0.1, 1.0, 3.0, 10.0];
+
+/// Closeness of padsim's transfer to the closed form: relative 1e-9, plus an absolute `floor`
+/// for entries whose closed form is zero (the bare floor's δ per unit acceleration, the quiet
+/// gyro's indicated error per unit acceleration): 1e-13 per unit for δ, 1e-17 (rad/s per unit)
+/// for the indicated error, far below every non-zero entry (the smallest, the azimuth's reach
+/// of the indicated error through the output axis at 1e-5 Hz, is ~1e-12).
+fn close(got: C, want: C, floor: f64) -> bool {
+    (got - want).norm() <= 1e-9 * want.norm() + floor
+}
+
+#[test]
+fn every_design_transfer_matches_its_closed_form() {
+    let mut covered = Vec::new();
+    let mut missing = Vec::new();
+    for &name in Design::NAMES {
+        let Some(form) = closed_form(name) else {
+            missing.push(name);
+            continue;
+        };
+        covered.push(name);
+        for lat_deg in [90.0, 42.4] {
+            let mut spec = RunSpec {
+                platform: Design::named(name).unwrap(),
+                ..Default::default()
+            };
+            spec.site.latitude_deg = lat_deg;
+            let lat = f64::to_radians(lat_deg);
+            let view = linear_view(&spec, &spec.site().unwrap()).unwrap();
+            assert_eq!(view.sources[3].name, "ground/tilt_x");
+            let row = |sig: Signal| view.signals.iter().find(|(s, _)| *s == sig).unwrap().1;
+            let (mut worst_rel, mut worst_zero): (f64, f64) = (0.0, 0.0);
+            for &f in &FREQS_HZ {
+                let s = C::new(0.0, 2.0 * PI * f);
+                for ch in 0..6 {
+                    // The channel as the prediction weights it: value + s·rate.
+                    let (value, rate) = if ch < 3 {
+                        (form(Input::Accel(ch), s), Top::still())
+                    } else {
+                        (form(Input::Angle(ch - 3), s), form(Input::AngleRate(ch - 3), s))
+                    };
+                    let combined = value.plus_scaled(s, rate);
+                    for (sig, want, floor) in [
+                        (Signal::DeltaX, combined.att[0], 1e-13),
+                        (Signal::DeltaY, combined.att[1], 1e-13),
+                        (
+                            Signal::IndicatedError,
+                            gyro_indicated(&combined, lat, s),
+                            1e-17,
+                        ),
+                    ] {
+                        let got = view.transfer(sig, ch, f).unwrap();
+                        if want.norm() > 0.0 {
+                            worst_rel = worst_rel.max((got - want).norm() / want.norm());
+                        } else {
+                            worst_zero = worst_zero.max(got.norm());
+                        }
+                        assert!(
+                            close(got, want, floor),
+                            "{name}, {lat_deg}°, {f} Hz, {}, {sig:?}: padsim {got} vs closed {want}",
+                            view.sources[ch].name
+                        );
+                    }
+                    // Each column of an angular channel on its own: the rate column is what the
+                    // case geometry sees of the ground's rate (e_i·ω), the value column the rest.
+                    if ch >= 3 {
+                        let cols = view.columns[ch];
+                        for (col, top) in [(cols.value, value), (cols.rate.unwrap(), rate)] {
+                            for (sig, want, floor) in [
+                                (Signal::DeltaX, top.att[0], 1e-13),
+                                (Signal::DeltaY, top.att[1], 1e-13),
+                                (Signal::IndicatedError, gyro_indicated(&top, lat, s), 1e-17),
+                            ] {
+                                let got = frequency_response(&view.model, col, row(sig), f).unwrap();
+                                assert!(
+                                    close(got, want, floor),
+                                    "{name}, {lat_deg}°, {f} Hz, {} column {col}, {sig:?}: padsim \
+                                     {got} vs closed {want}",
+                                    view.sources[ch].name
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+            println!(
+                "{name} at {lat_deg}°: worst relative difference {worst_rel:.2e}; largest \
+                 padsim value where the closed form is 0: {worst_zero:.2e}"
+            );
+        }
+    }
+    println!("closed forms cover: {}", covered.join(", "));
+    assert!(
+        missing.is_empty(),
+        "design(s) without a closed form in tests/e2e/pins.rs: {} (add one function to \
+         `closed_form`)",
+        missing.join(", ")
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// The independent script
+// ---------------------------------------------------------------------------------------------
+
+fn pins() -> serde_json::Value {
+    serde_json::from_str(include_str!("../../tools/pins/pins.json")).unwrap()
+}
+
+fn pin(v: &serde_json::Value, path: &[&str]) -> f64 {
+    let mut x = v;
+    for p in path {
+        x = &x[*p];
+    }
+    x.as_f64()
+        .unwrap_or_else(|| panic!("pins.json has no number at {path:?}"))
+}
+
+#[test]
+fn full_spectrum_totals_match_the_independent_script() {
+    let pins = pins();
+    let cases = [
+        (
+            paper::table_one_spec().unwrap(),
+            "table_one_millideg_per_hr",
+            "table_one",
+            vec![
+                ("gyro-drift-filter/tau_10s", "tau_10s"),
+                ("gyro-drift-filter/tau_30s", "tau_30s"),
+                ("gyro-drift-filter/tau_600s", "tau_600s"),
+                ("gyro-drift-filter/tau_1800s", "tau_1800s"),
+            ],
+        ),
+        (
+            paper::accel::accelerometer_spec().unwrap(),
+            "accelerometer_ug",
+            "accelerometer",
+            vec![
+                ("block-average/T_5s", "T_5s"),
+                ("block-average/T_50s", "T_50s"),
+            ],
+        ),
+    ];
+    for (spec, key, nyq_key, metrics) in cases {
+        let nyquist = pin(&pins, &["nyquist_hz", nyq_key]);
+        assert_eq!(nyquist, 0.5 / spec.run.step_s);
+        let full = ground_full_spectra(&spec).unwrap();
+        for (metric, pin_key) in metrics {
+            let s = full.iter().find(|s| s.metric == metric).unwrap();
+            let below = s.mean_square(0.0, nyquist).sqrt();
+            let total = s.total_rms();
+            let want_below = pin(&pins, &[key, pin_key, "below_nyquist"]);
+            let want_total = pin(&pins, &[key, pin_key, "full"]);
+            println!(
+                "{metric}: below {nyquist} Hz padsim {below:.6} vs script {want_below:.6} \
+                 ({:+.2e}); whole spectrum padsim {total:.6} vs script {want_total:.6} ({:+.2e})",
+                below / want_below - 1.0,
+                total / want_total - 1.0
+            );
+            // Below the estimator's Nyquist frequency both integrate the same smooth integrand.
+            assert!((below / want_below - 1.0).abs() < 1e-3, "{metric} below Nyquist");
+            // The whole spectrum: padsim's grid does not resolve the digital filter's narrow
+            // aliases at multiples of the step rate (the script does: 1.9 % of the τ = 10 s mean
+            // square), so it is pinned to 1.5 %.
+            assert!((total / want_total - 1.0).abs() < 0.015, "{metric} whole spectrum");
+        }
+    }
+    // The spectra themselves: eq. 71's total and eq. 73's exact averaging errors.
+    let a = padsim_spectra::reference::weinstock_accel();
+    let ms = padsim_spectra::Psd::band_integral(&a, 0.0, f64::INFINITY);
+    assert!((ms / pin(&pins, &["eq71_total_g2"]) - 1.0).abs() < 1e-6, "{ms}");
+    for (t, k) in [(5.0, "T_5s"), (50.0, "T_50s")] {
+        let e = padsim_spectra::reference::averaging_error_mean_square(&a, t)
+            .unwrap()
+            .sqrt()
+            * 1e6;
+        let want = pin(&pins, &["eq73_exact_ug", k]);
+        println!("eq. 73, T = {t} s: padsim {e:.6} vs script {want:.6}");
+        assert!((e / want - 1.0).abs() < 1e-5, "T {t}: {e} vs {want}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Standard errors against the scatter over seeds
+// ---------------------------------------------------------------------------------------------
+
+/// Seeds of the scatter test.
+const SEEDS: u64 = 24;
+
+/// The χ² quantile of `k` degrees of freedom at the standard normal quantile `z`
+/// (Wilson–Hilferty: `k(1 − 2/(9k) + z√(2/(9k)))³`, within 1 % for k ≥ 10).
+fn chi2_quantile(k: f64, z: f64) -> f64 {
+    let a = 2.0 / (9.0 * k);
+    k * (1.0 - a + z * a.sqrt()).powi(3)
+}
+
+#[test]
+fn std_error_matches_the_scatter_over_seeds() {
+    // The MIT platform, gyro east at 42.4° N: every procedure on 2000 s after a 300-s warm-up.
+    let mut spec = RunSpec {
+        platform: Design::named("mit-level-vial").unwrap(),
+        procedure: vec![
+            Procedure::GyroDriftFilter(DriftFilterParams {
+                time_constants_s: vec![10.0],
+            }),
+            Procedure::BlockAverage(BlockAverageParams {
+                averaging_times_s: vec![10.0],
+            }),
+            Procedure::AllanDeviation(AllanParams {
+                taus_s: vec![10.0],
+            }),
+            Procedure::PlatformError(PlatformErrorParams {}),
+        ],
+        ..Default::default()
+    };
+    spec.run.warmup_s = 300.0;
+    spec.run.duration_s = 2300.0;
+    let workers = std::thread::available_parallelism().map_or(2, |n| n.get()).min(4) as u64;
+    let reports: Vec<padsim_testbench::RunReport> = std::thread::scope(|sc| {
+        let handles: Vec<_> = (0..workers)
+            .map(|w| {
+                let spec = spec.clone();
+                sc.spawn(move || {
+                    (1..=SEEDS)
+                        .filter(|s| s % workers == w)
+                        .map(|seed| {
+                            let mut one = spec.clone();
+                            one.run.seed = seed;
+                            run(&one).unwrap()
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap())
+            .collect()
+    });
+    assert_eq!(reports.len() as u64, SEEDS);
+    let n = SEEDS as f64;
+    let k = n - 1.0;
+    // Two-sided 99.8 %: z = ±3.09.
+    let (lo, hi) = (chi2_quantile(k, -3.09), chi2_quantile(k, 3.09));
+    for metric in [
+        "gyro-drift-filter/tau_10s",
+        "block-average/T_10s",
+        "allan-deviation/tau_10s",
+        "platform-error/delta_x",
+        "platform-error/delta_y",
+    ] {
+        let ms: Vec<_> = reports.iter().map(|r| r.metric(metric).unwrap()).collect();
+        let mean = ms.iter().map(|m| m.simulated).sum::<f64>() / n;
+        let s2 = ms.iter().map(|m| (m.simulated - mean).powi(2)).sum::<f64>() / k;
+        let se2 = ms.iter().map(|m| m.std_error.powi(2)).sum::<f64>() / n;
+        let chi2 = k * s2 / se2;
+        let pred = ms[0].predicted.unwrap();
+        let z_mean = (mean - pred) / (se2 / n).sqrt();
+        println!(
+            "{metric}: scatter over {SEEDS} seeds {:.4}, std_error {:.4} (ratio {:.3}); \
+             χ²/{k} = {:.3} in [{:.3}, {:.3}]; mean {mean:.4} vs predicted {pred:.4} (z {z_mean:+.2})",
+            s2.sqrt(),
+            se2.sqrt(),
+            (s2 / se2).sqrt(),
+            chi2 / k,
+            lo / k,
+            hi / k
+        );
+        assert!(
+            chi2 >= lo && chi2 <= hi,
+            "{metric}: χ² = {chi2} outside [{lo}, {hi}] for {k} degrees of freedom"
+        );
+        assert!(z_mean.abs() < 3.3, "{metric}: mean over seeds z = {z_mean}");
+    }
+}
