@@ -171,9 +171,12 @@ const FREQS_HZ: [f64; 7] = [1e-5, 1e-3, 0.0118, 0.1, 1.0, 3.0, 10.0];
 
 /// Closeness of padsim's transfer to the closed form: relative 1e-9, plus an absolute `floor`
 /// for entries whose closed form is zero (the bare floor's δ per unit acceleration, the quiet
-/// gyro's indicated error per unit acceleration): 1e-13 per unit for δ, 1e-17 (rad/s per unit)
-/// for the indicated error, far below every non-zero entry (the smallest, the azimuth's reach
-/// of the indicated error through the output axis at 1e-5 Hz, is ~1e-12).
+/// gyro's indicated error per unit acceleration, δ per unit ground rate): 1e-10 per unit for δ —
+/// the solve runs through the gyro's states, which reach ~1e7 per unit rate at 1e-5 Hz, and its
+/// round-off leaks ~1e-12 into δ — and 1e-15 (rad/s per unit) for the indicated error — the
+/// mount's `cos 90°` = 6e-17 leaks a north rate into the east input axis — far below every
+/// non-zero entry compared (δ's are ≥ 1e-4, the indicated error's ≥ 1e-12, the azimuth's reach
+/// through the output axis at 1e-5 Hz).
 fn close(got: C, want: C, floor: f64) -> bool {
     (got - want).norm() <= 1e-9 * want.norm() + floor
 }
@@ -210,12 +213,12 @@ fn every_design_transfer_matches_its_closed_form() {
                     };
                     let combined = value.plus_scaled(s, rate);
                     for (sig, want, floor) in [
-                        (Signal::DeltaX, combined.att[0], 1e-13),
-                        (Signal::DeltaY, combined.att[1], 1e-13),
+                        (Signal::DeltaX, combined.att[0], 1e-10),
+                        (Signal::DeltaY, combined.att[1], 1e-10),
                         (
                             Signal::IndicatedError,
                             gyro_indicated(&combined, lat, s),
-                            1e-17,
+                            1e-15,
                         ),
                     ] {
                         let got = view.transfer(sig, ch, f).unwrap();
@@ -236,9 +239,9 @@ fn every_design_transfer_matches_its_closed_form() {
                         let cols = view.columns[ch];
                         for (col, top) in [(cols.value, value), (cols.rate.unwrap(), rate)] {
                             for (sig, want, floor) in [
-                                (Signal::DeltaX, top.att[0], 1e-13),
-                                (Signal::DeltaY, top.att[1], 1e-13),
-                                (Signal::IndicatedError, gyro_indicated(&top, lat, s), 1e-17),
+                                (Signal::DeltaX, top.att[0], 1e-10),
+                                (Signal::DeltaY, top.att[1], 1e-10),
+                                (Signal::IndicatedError, gyro_indicated(&top, lat, s), 1e-15),
                             ] {
                                 let got = frequency_response(&view.model, col, row(sig), f).unwrap();
                                 assert!(
@@ -326,7 +329,7 @@ fn full_spectrum_totals_match_the_independent_script() {
                 total / want_total - 1.0
             );
             // Below the estimator's Nyquist frequency both integrate the same smooth integrand.
-            assert!((below / want_below - 1.0).abs() < 1e-3, "{metric} below Nyquist");
+            assert!((below / want_below - 1.0).abs() < 1e-5, "{metric} below Nyquist");
             // The whole spectrum: padsim's grid does not resolve the digital filter's narrow
             // aliases at multiples of the step rate (the script does: 1.9 % of the τ = 10 s mean
             // square), so it is pinned to 1.5 %.
