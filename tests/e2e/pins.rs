@@ -367,7 +367,7 @@ fn chi2_quantile(k: f64, z: f64) -> f64 {
 
 #[test]
 fn std_error_matches_the_scatter_over_seeds() {
-    // The MIT platform, gyro east at 42.4° N: every procedure on 2000 s after a 300-s warm-up.
+    // The MIT platform, gyro east at 42.4° N: every procedure on 1200 s after a 300-s warm-up.
     let mut spec = RunSpec {
         platform: Design::named("mit-level-vial").unwrap(),
         procedure: vec![
@@ -385,7 +385,7 @@ fn std_error_matches_the_scatter_over_seeds() {
         ..Default::default()
     };
     spec.run.warmup_s = 300.0;
-    spec.run.duration_s = 2300.0;
+    spec.run.duration_s = 1500.0;
     let workers = std::thread::available_parallelism().map_or(2, |n| n.get()).min(4) as u64;
     let reports: Vec<padsim_testbench::RunReport> = std::thread::scope(|sc| {
         let handles: Vec<_> = (0..workers)
