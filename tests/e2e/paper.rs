@@ -64,12 +64,7 @@ fn check(rows: &[PaperRow]) {
             assert!(v.is_finite(), "{}: {v}", r.id);
         }
         assert!(!r.verdict.is_empty() && !r.note.is_empty(), "{}", r.id);
-        assert!(
-            !r.verdict.contains("differs"),
-            "{}: {}",
-            r.id,
-            r.verdict
-        );
+        assert!(!r.verdict.contains("differs"), "{}: {}", r.id, r.verdict);
     }
 }
 

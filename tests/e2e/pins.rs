@@ -162,7 +162,8 @@ fn gyro_indicated(top: &Top, lat_rad: f64, s: C) -> C {
     };
     let (w_ia, w_oa) = (rate(axes[0]), rate(axes[1]));
     let w_sra0: f64 = (0..3).map(|j| axes[2][j] * om[j]).sum();
-    let theta = (w_ia * h - s * w_oa * tau) / (s * s * tau + s * (1.0 + h * kd) + h * (kp - w_sra0));
+    let theta =
+        (w_ia * h - s * w_oa * tau) / (s * s * tau + s * (1.0 + h * kd) + h * (kp - w_sra0));
     theta * (s * kd + kp)
 }
 
@@ -209,7 +210,10 @@ fn every_design_transfer_matches_its_closed_form() {
                     let (value, rate) = if ch < 3 {
                         (form(Input::Accel(ch), s), Top::still())
                     } else {
-                        (form(Input::Angle(ch - 3), s), form(Input::AngleRate(ch - 3), s))
+                        (
+                            form(Input::Angle(ch - 3), s),
+                            form(Input::AngleRate(ch - 3), s),
+                        )
                     };
                     let combined = value.plus_scaled(s, rate);
                     for (sig, want, floor) in [
@@ -243,7 +247,8 @@ fn every_design_transfer_matches_its_closed_form() {
                                 (Signal::DeltaY, top.att[1], 1e-10),
                                 (Signal::IndicatedError, gyro_indicated(&top, lat, s), 1e-15),
                             ] {
-                                let got = frequency_response(&view.model, col, row(sig), f).unwrap();
+                                let got =
+                                    frequency_response(&view.model, col, row(sig), f).unwrap();
                                 assert!(
                                     close(got, want, floor),
                                     "{name}, {lat_deg}°, {f} Hz, {} column {col}, {sig:?}: padsim \
@@ -329,17 +334,26 @@ fn full_spectrum_totals_match_the_independent_script() {
                 total / want_total - 1.0
             );
             // Below the estimator's Nyquist frequency both integrate the same smooth integrand.
-            assert!((below / want_below - 1.0).abs() < 1e-5, "{metric} below Nyquist");
+            assert!(
+                (below / want_below - 1.0).abs() < 1e-5,
+                "{metric} below Nyquist"
+            );
             // The whole spectrum: padsim's grid does not resolve the digital filter's narrow
             // aliases at multiples of the step rate (the script does: 1.9 % of the τ = 10 s mean
             // square), so it is pinned to 1.5 %.
-            assert!((total / want_total - 1.0).abs() < 0.015, "{metric} whole spectrum");
+            assert!(
+                (total / want_total - 1.0).abs() < 0.015,
+                "{metric} whole spectrum"
+            );
         }
     }
     // The spectra themselves: eq. 71's total and eq. 73's exact averaging errors.
     let a = padsim_spectra::reference::weinstock_accel();
     let ms = padsim_spectra::Psd::band_integral(&a, 0.0, f64::INFINITY);
-    assert!((ms / pin(&pins, &["eq71_total_g2"]) - 1.0).abs() < 1e-6, "{ms}");
+    assert!(
+        (ms / pin(&pins, &["eq71_total_g2"]) - 1.0).abs() < 1e-6,
+        "{ms}"
+    );
     for (t, k) in [(5.0, "T_5s"), (50.0, "T_50s")] {
         let e = padsim_spectra::reference::averaging_error_mean_square(&a, t)
             .unwrap()
@@ -377,16 +391,16 @@ fn std_error_matches_the_scatter_over_seeds() {
             Procedure::BlockAverage(BlockAverageParams {
                 averaging_times_s: vec![10.0],
             }),
-            Procedure::AllanDeviation(AllanParams {
-                taus_s: vec![10.0],
-            }),
+            Procedure::AllanDeviation(AllanParams { taus_s: vec![10.0] }),
             Procedure::PlatformError(PlatformErrorParams {}),
         ],
         ..Default::default()
     };
     spec.run.warmup_s = 300.0;
     spec.run.duration_s = 1500.0;
-    let workers = std::thread::available_parallelism().map_or(2, |n| n.get()).min(4) as u64;
+    let workers = std::thread::available_parallelism()
+        .map_or(2, |n| n.get())
+        .min(4) as u64;
     let reports: Vec<padsim_testbench::RunReport> = std::thread::scope(|sc| {
         let handles: Vec<_> = (0..workers)
             .map(|w| {

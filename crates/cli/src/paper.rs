@@ -8,10 +8,10 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
+use padsim_spectra::reference::TABLE_I;
 use padsim_testbench::paper::{
     CONTRADICTORY_CELL, PaperRow, SECTIONS, Weighting, WeightingTable, table_i_weightings,
 };
-use padsim_spectra::reference::TABLE_I;
 use rayon::prelude::*;
 
 /// Arguments of `padsim paper`.
@@ -36,9 +36,7 @@ pub fn run(a: PaperArgs) -> Result<()> {
             let t0 = std::time::Instant::now();
             let r = (s.compute)().with_context(|| format!("section `{}`", s.name));
             bar.inc(1);
-            bar.suspend(|| {
-                eprintln!("{}: {:.1} s", s.name, t0.elapsed().as_secs_f64())
-            });
+            bar.suspend(|| eprintln!("{}: {:.1} s", s.name, t0.elapsed().as_secs_f64()));
             r
         })
         .collect();

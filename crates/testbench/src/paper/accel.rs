@@ -160,21 +160,26 @@ pub fn rows() -> Result<Vec<PaperRow>, TestbenchError> {
         })?;
     let bound = angular_upper_bound(&flat).value(3.0);
     rows.push(
-        PaperRow::new("eq62/upper-bound-3hz", "eq. 62, angular bound at 3 cps", "arcsec^2/Hz")
-            .paper(2.06)
-            .predicted(bound)
-            .verdict(format!(
-                "misprint in the note: corrected value matched ({})",
-                compare(bound, 20.07, 1e-3, "NOTES.md's 20.07")
-            ))
-            .note("eq. 59, 1e12·Φaa/(6.15·f⁴) with Φaa = 1e-8 g²/Hz: 1e4/(6.15·81)"),
+        PaperRow::new(
+            "eq62/upper-bound-3hz",
+            "eq. 62, angular bound at 3 cps",
+            "arcsec^2/Hz",
+        )
+        .paper(2.06)
+        .predicted(bound)
+        .verdict(format!(
+            "misprint in the note: corrected value matched ({})",
+            compare(bound, 20.07, 1e-3, "NOTES.md's 20.07")
+        ))
+        .note("eq. 59, 1e12·Φaa/(6.15·f⁴) with Φaa = 1e-8 g²/Hz: 1e4/(6.15·81)"),
     );
 
     // Section I: a 100-µg acceleration averaged for 10 s, at 1 and 50 cps: the largest error
     // of a block mean (eq. 44a, |A|/(πfT), the block not a whole number of periods).
-    for (f, printed, corrected, digits, tag) in
-        [(1.0, 32.0, 3.18, 3, "1cps"), (50.0, 0.64, 0.064, 2, "50cps")]
-    {
+    for (f, printed, corrected, digits, tag) in [
+        (1.0, 32.0, 3.18, 3, "1cps"),
+        (50.0, 0.64, 0.064, 2, "50cps"),
+    ] {
         let v = 100.0 / (PI * f * 10.0);
         rows.push(
             PaperRow::new(

@@ -61,7 +61,8 @@ impl Block for ConingDrive {
         );
         let th = p.norm();
         let k = p.cross_matrix();
-        let j = Matrix3::identity() - one_minus_cos_over_sq(th) * k + x_minus_sin_over_cube(th) * k * k;
+        let j =
+            Matrix3::identity() - one_minus_cos_over_sq(th) * k + x_minus_sin_over_cube(th) * k * k;
         let r = j * pd;
         y.port(0).copy_from_slice(&[r[0], r[2], r[1]]);
     }
@@ -343,7 +344,11 @@ mod tests {
             sum += out[0];
         }
         let want = -b * d * w / 2.0;
-        assert!((sum / n as f64 / want - 1.0).abs() < 1e-6, "{} vs {want}", sum / n as f64);
+        assert!(
+            (sum / n as f64 / want - 1.0).abs() < 1e-6,
+            "{} vs {want}",
+            sum / n as f64
+        );
     }
 
     #[test]

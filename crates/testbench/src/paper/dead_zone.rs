@@ -69,6 +69,7 @@ fn simulated_mean(a0_ug: f64, b0: f64, b1: f64) -> Result<f64, TestbenchError> {
 ///
 /// # Errors
 /// A run fails (a bug).
+#[allow(clippy::approx_constant)] // 0.31831 is NOTES.md's printed value, compared on purpose
 pub fn rows() -> Result<Vec<PaperRow>, TestbenchError> {
     let a0_ug = 1.0;
     let a0 = a0_ug * MICRO_G_M_S2;
@@ -132,7 +133,14 @@ mod tests {
 
     #[test]
     fn sine_dead_zone_mean_matches_quadrature() {
-        for (b0, b1) in [(1.0, 1.0), (0.5, 1.0), (0.0, 1.0), (2.0, 1.0), (-0.7, 2.5), (0.3, 0.2)] {
+        for (b0, b1) in [
+            (1.0, 1.0),
+            (0.5, 1.0),
+            (0.0, 1.0),
+            (2.0, 1.0),
+            (-0.7, 2.5),
+            (0.3, 0.2),
+        ] {
             let n = 200_000;
             let direct: f64 = (0..n)
                 .map(|k| {
@@ -142,7 +150,10 @@ mod tests {
                 .sum::<f64>()
                 / n as f64;
             let got = sine_dead_zone_mean(1.0, 1.0, b0, b1);
-            assert!((got - direct).abs() < 1e-8, "b0 {b0}, b1 {b1}: {got} vs {direct}");
+            assert!(
+                (got - direct).abs() < 1e-8,
+                "b0 {b0}, b1 {b1}: {got} vs {direct}"
+            );
         }
     }
 }

@@ -15,8 +15,8 @@ use padsim_dynamics::{
 };
 use padsim_platforms::frame::{ARCSEC_RAD, TILT_X};
 use padsim_platforms::{
-    ATTITUDE_OUTPUT, Design, GROUND_ATTITUDE_INPUT, GROUND_BLOCK, GroundEntry,
-    MitLevelVialParams, SignalStream, WalkerTransient,
+    ATTITUDE_OUTPUT, Design, GROUND_ATTITUDE_INPUT, GROUND_BLOCK, GroundEntry, MitLevelVialParams,
+    SignalStream, WalkerTransient,
 };
 
 use super::{PaperRow, compare, rounds_to};
@@ -84,11 +84,7 @@ fn golden_max(
     for _ in 0..200 {
         let c = b - r * (b - a);
         let d = a + r * (b - a);
-        if g(c)? > g(d)? {
-            b = d
-        } else {
-            a = c
-        }
+        if g(c)? > g(d)? { b = d } else { a = c }
     }
     let x = 0.5 * (a + b);
     Ok((x, g(x)?))
@@ -132,22 +128,16 @@ fn simulated_gain(p: &MitLevelVialParams, f_hz: f64) -> Result<f64, TestbenchErr
     })?;
     sim.attach_stream(
         GROUND_BLOCK,
-        Box::new(SignalStream::sine(
-            FRAME_RATE_HZ,
-            TILT_X,
-            ARCSEC_RAD,
-            f_hz,
-        )?),
+        Box::new(SignalStream::sine(FRAME_RATE_HZ, TILT_X, ARCSEC_RAD, f_hz)?),
     )?;
     let settle = ((600.0 / period).ceil() * per_period) as u64;
     let n = ((1200.0 / period).ceil().max(2.0) * per_period) as u64;
-    let out = pd
-        .diagram
-        .output_index(ATTITUDE_OUTPUT)
-        .ok_or_else(|| TestbenchError::InvalidParameter {
+    let out = pd.diagram.output_index(ATTITUDE_OUTPUT).ok_or_else(|| {
+        TestbenchError::InvalidParameter {
             param: ATTITUDE_OUTPUT.into(),
             reason: "not exported".into(),
-        })?;
+        }
+    })?;
     let w = 2.0 * PI * f_hz;
     let (mut a, mut b, mut k) = (0.0, 0.0, 0u64);
     sim.run_steps(settle + n, &mut |t: f64, _s: u64, v: &SignalView| {
@@ -173,13 +163,12 @@ fn excursion(p: &MitLevelVialParams, w: &WalkerTransient) -> Result<f64, Testben
         t0_s: 0.0,
     })?;
     sim.attach_stream(GROUND_BLOCK, Box::new(w.stream(40.0)?))?;
-    let out = pd
-        .diagram
-        .output_index(ATTITUDE_OUTPUT)
-        .ok_or_else(|| TestbenchError::InvalidParameter {
+    let out = pd.diagram.output_index(ATTITUDE_OUTPUT).ok_or_else(|| {
+        TestbenchError::InvalidParameter {
             param: ATTITUDE_OUTPUT.into(),
             reason: "not exported".into(),
-        })?;
+        }
+    })?;
     let mut peak = 0.0f64;
     sim.run_steps(12_000, &mut |_t: f64, _s: u64, v: &SignalView| {
         peak = peak.max(v.output(out)[0].abs());
@@ -215,14 +204,18 @@ pub fn rows() -> Result<Vec<PaperRow>, TestbenchError> {
         )),
     );
     rows.push(
-        PaperRow::new("mit/damping", "Section I / Figure 6, damping of the pair", "1")
-            .predicted(beta)
-            .verdict(if rounds_to(beta, 0.67, 2) {
-                "no printed value; match NOTES.md's 0.67"
-            } else {
-                "no printed value; differs from NOTES.md's 0.67"
-            })
-            .note("the same pole pair"),
+        PaperRow::new(
+            "mit/damping",
+            "Section I / Figure 6, damping of the pair",
+            "1",
+        )
+        .predicted(beta)
+        .verdict(if rounds_to(beta, 0.67, 2) {
+            "no printed value; match NOTES.md's 0.67"
+        } else {
+            "no printed value; differs from NOTES.md's 0.67"
+        })
+        .note("the same pole pair"),
     );
     // The largest natural frequency: the loop at its stability limit K → (τ₁ + T)/(τ₁T).
     let (t1, t) = (p.vial.time_constant_s, p.inertia_over_damping_s);
@@ -312,7 +305,10 @@ pub fn rows() -> Result<Vec<PaperRow>, TestbenchError> {
         )
         .predicted(gain(f_one)?)
         .simulated(sim_one)
-        .verdict(format!("no printed value; simulated {}", compare(sim_one, 1.0, 2e-3, "1")))
+        .verdict(format!(
+            "no printed value; simulated {}",
+            compare(sim_one, 1.0, 2e-3, "1")
+        ))
         .note("simulated: a 1-arcsec sine at the crossing frequency"),
     );
 
@@ -330,7 +326,9 @@ pub fn rows() -> Result<Vec<PaperRow>, TestbenchError> {
              {:.3} cycle/min",
             f_one * CPM
         ))
-        .note(format!("eq. 3 with the pair's ωn = {wn:.5} rad/s, β = {beta:.3}")),
+        .note(format!(
+            "eq. 3 with the pair's ωn = {wn:.5} rad/s, β = {beta:.3}"
+        )),
     );
     rows.push(
         PaperRow::new(
@@ -342,10 +340,7 @@ pub fn rows() -> Result<Vec<PaperRow>, TestbenchError> {
         .verdict(format!(
             "no printed value; the full loop peaks at {peak:.3} (its vial lag adds phase)"
         ))
-        .note(format!(
-            "at ω = {:.3}·ωn, β = {beta:.3}",
-            r_peak.0
-        )),
+        .note(format!("at ω = {:.3}·ωn, β = {beta:.3}", r_peak.0)),
     );
     for (b, notes) in [(0.2, 2.734), (0.5, 1.468)] {
         let (_, pk) = golden_max(|r| Ok(eq3(r, b)), 0.2, 5.0)?;
@@ -385,7 +380,9 @@ pub fn rows() -> Result<Vec<PaperRow>, TestbenchError> {
         .verdict(format!(
             "not reproduced by a tilt step: {step:.3}× (NOTES.md: at most 1.06× with this loop)"
         ))
-        .note("a 1-arcsec raised-cosine tilt step over 0.1 s about north; the peak |δx| over 600 s"),
+        .note(
+            "a 1-arcsec raised-cosine tilt step over 0.1 s about north; the peak |δx| over 600 s",
+        ),
     );
     rows.push(
         PaperRow::new(

@@ -39,7 +39,9 @@ use crate::TestbenchError;
 use crate::spec::RunSpec;
 
 pub use table_one::{CONTRADICTORY_CELL, table_one_spec};
-pub use weighting::{Weighting, WeightingCell, WeightingColumn, WeightingTable, table_i_weightings};
+pub use weighting::{
+    Weighting, WeightingCell, WeightingColumn, WeightingTable, table_i_weightings,
+};
 
 /// One reproduced value of the note.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

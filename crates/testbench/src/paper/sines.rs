@@ -63,7 +63,11 @@ fn linear(spec: &RunSpec) -> Result<crate::LinearView, TestbenchError> {
 }
 
 /// The transfer from ground channel `ch` (SI) to the indicated error (SI).
-fn indicated(view: &crate::LinearView, ch: usize, f_hz: f64) -> Result<Complex<f64>, TestbenchError> {
+fn indicated(
+    view: &crate::LinearView,
+    ch: usize,
+    f_hz: f64,
+) -> Result<Complex<f64>, TestbenchError> {
     view.transfer(Signal::IndicatedError, ch, f_hz)
         .ok_or_else(|| bad("indicated_error", "not exported by the diagram"))
 }
@@ -171,7 +175,12 @@ fn multisine(
 /// The steady indicated error (SI) after `steps` steps of a constant `value` on `channel`.
 fn steady(spec: &RunSpec, channel: usize, value: f64, steps: u64) -> Result<f64, TestbenchError> {
     let mut last = f64::NAN;
-    run_signal(spec, move |_, fr| fr[channel] = value, steps, |_, x| last = x)?;
+    run_signal(
+        spec,
+        move |_, fr| fr[channel] = value,
+        steps,
+        |_, x| last = x,
+    )?;
     Ok(last)
 }
 
@@ -426,13 +435,15 @@ pub fn rows() -> Result<Vec<PaperRow>, TestbenchError> {
                 .map(|(a, b)| a.hypot(b));
             let w = 2.0 * PI * f;
             let asymptote = c_note.max(w) * (1.0f64).min(1.0 / (w * tau));
-            let printed = if tau == 10.0 {
-                match f {
-                    x if x == 1e-6 => Some((7.3e-5, "eq. 50's 7.3e-5")),
-                    x if x == 1e-4 => Some((2.0 * PI * 1e-4, "eq. 51's 2π·1e-4")),
-                    x if x == 1.0 => Some((0.1, "eq. 50's 0.1")),
-                    _ => None,
-                }
+            // The values eqs. 50-51 print for the 20-s averaging (the 10-s filter).
+            let printed = if tau != 10.0 {
+                None
+            } else if f == 1e-6 {
+                Some((7.3e-5, "eq. 50's 7.3e-5"))
+            } else if f == 1e-4 {
+                Some((2.0 * PI * 1e-4, "eq. 51's 2π·1e-4"))
+            } else if f == 1.0 {
+                Some((0.1, "eq. 50's 0.1"))
             } else {
                 None
             };
@@ -511,15 +522,20 @@ pub fn rows() -> Result<Vec<PaperRow>, TestbenchError> {
         let a = deg_hr_per_arcsec(indicated(&view, TILT_Y, f)?);
         let (rms, max) = (a * (w / 2.0).sqrt(), a * w.sqrt());
         let (sim_rms, sim_max) = sliding_mean(&spec, TILT_Y, ARCSEC_RAD, f, t_avg, 4)?;
-        let (sim_rms, sim_max) = (
-            sim_rms / DEG_PER_HR_RAD_S,
-            sim_max / DEG_PER_HR_RAD_S,
-        );
+        let (sim_rms, sim_max) = (sim_rms / DEG_PER_HR_RAD_S, sim_max / DEG_PER_HR_RAD_S);
         let eq10 = 2.0 / t_avg;
         let eq11 = (1.0 - (2.0 * PI * f * t_avg).cos()).sqrt() / t_avg;
         for (kind, pred, sim, closed, eq, form, printed) in [
             ("max", max, sim_max, eq10, "eq. 10", "2a/T", 0.0032),
-            ("rms", rms, sim_rms, eq11, "eq. 11", "a√(1 − cos ωT)/T", 0.0023),
+            (
+                "rms",
+                rms,
+                sim_rms,
+                eq11,
+                "eq. 11",
+                "a√(1 − cos ωT)/T",
+                0.0023,
+            ),
         ] {
             let mut fit = compare(pred, closed, 1e-3, &format!("{eq}, {form}"));
             if rel(pred, closed).abs() > 1e-3 {
