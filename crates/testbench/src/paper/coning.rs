@@ -298,10 +298,17 @@ mod tests {
     #[test]
     fn jacobian_coefficients_keep_their_digits_at_small_angles() {
         for x in [1e-9, 1e-8, 3e-5, 5e-3, 1e-2, 0.3, 1.0] {
-            // Series to five terms as the reference.
+            // The series to four terms below 0.1 (its remainder < 1e-13), the direct forms
+            // above (no cancellation left there) as the reference.
             let x2: f64 = x * x;
-            let a = 0.5 - x2 / 24.0 + x2 * x2 / 720.0 - x2 * x2 * x2 / 40320.0;
-            let b = 1.0 / 6.0 - x2 / 120.0 + x2 * x2 / 5040.0 - x2 * x2 * x2 / 362880.0;
+            let (a, b) = if x < 0.1 {
+                (
+                    0.5 - x2 / 24.0 + x2 * x2 / 720.0 - x2 * x2 * x2 / 40320.0,
+                    1.0 / 6.0 - x2 / 120.0 + x2 * x2 / 5040.0 - x2 * x2 * x2 / 362880.0,
+                )
+            } else {
+                ((1.0 - x.cos()) / x2, (x - x.sin()) / (x2 * x))
+            };
             assert!((one_minus_cos_over_sq(x) / a - 1.0).abs() < 1e-9, "{x}");
             assert!((x_minus_sin_over_cube(x) / b - 1.0).abs() < 1e-9, "{x}");
         }
