@@ -56,7 +56,7 @@ fn bad(param: &str, reason: impl Into<String>) -> TestbenchError {
     }
 }
 
-/// `(the spec's linear view, its step)`.
+/// The spec's diagram linearised as the prediction sees it, on the spec's site.
 fn linear(spec: &RunSpec) -> Result<crate::LinearView, TestbenchError> {
     let site = spec.site()?;
     crate::linear_view(spec, &site)
@@ -544,8 +544,13 @@ pub fn rows() -> Result<Vec<PaperRow>, TestbenchError> {
                     a / (2.0 * PI * f)
                 ));
             }
+            let id = if t_avg == 600.0 {
+                format!("{}/T-600s", eq.replace(". ", "").replace(' ', ""))
+            } else {
+                format!("fig15/T-{t_avg}s/{kind}")
+            };
             let mut row = PaperRow::new(
-                format!("fig15/T-{t_avg}s/{kind}"),
+                id,
                 if t_avg == 600.0 {
                     format!("{eq} ({kind}, text: {printed} deg/hr), 1 arcsec, T = 10 min")
                 } else {

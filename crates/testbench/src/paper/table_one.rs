@@ -30,7 +30,8 @@ pub const MEASURED_S: f64 = 86_400.0;
 /// τ = 30 min cell's 3.6 keeps 0.095. For a first-order filter no spectrum allows both: with
 /// `u = 1/(1 + (2πf·600)²)` the 30-min filter keeps `u/(9 − 8u)`, convex in `u`, so by Jensen's
 /// inequality it keeps at least `0.916/(9 − 8·0.916)` = 0.55 of a band whose 10-min share is
-/// 0.916 (with the Figure 19 asymptotes, at most `9·0.095` = 0.85 < 0.916 the other way round).
+/// 0.916; with the Figure 19 asymptotes the 10-min share is at most 9 times the 30-min share,
+/// `9·0.095` = 0.85 < 0.916.
 /// The Figure 22 reconstruction follows the 30-min cell (ratios 0.88–1.00 for the three
 /// weightings), so the 10-min cell is the one left out (ratio 0.58–0.70).
 pub const CONTRADICTORY_CELL: (usize, f64) = (2, 600.0);
