@@ -11,6 +11,7 @@
 //! - `padsim analyze`: predictions and the noise budget of a scenario ([`analyze`]).
 //! - `padsim plot`: a scenario's figures as PNG or SVG: δ PSD, Bode, noise budget, Allan
 //!   deviation, Table I ([`plot`]).
+//! - `padsim paper`: the note's quantitative results reproduced, row by row ([`paper`]).
 //! - `padsim synth`: ground-motion synthesis to CSV ([`synth`]).
 //! - `padsim psd`: PSD estimate of a CSV signal per 1/3-decade band beside a model ([`psd`]).
 //! - `padsim validate`: check scenario files ([`validate`]).
@@ -27,6 +28,7 @@ pub mod analyze;
 pub mod csv;
 pub mod dump;
 pub mod output;
+pub mod paper;
 pub mod plot;
 pub mod psd;
 pub mod run;
@@ -54,6 +56,10 @@ pub enum Command {
     /// Draw a scenario's figure as PNG or SVG (by OUT's extension): delta-psd, bode, budget,
     /// allan, table-one.
     Plot(plot::PlotArgs),
+    /// Reproduce the note's quantitative results (Table I, eqs. 3, 7-11, 22, 32-33, 46-49,
+    /// 71-75, Figures 8, 14, 15, 17, 19): the printed value, padsim's prediction and its
+    /// simulation, a verdict; and which weighting gives which Table I. Prints Markdown.
+    Paper(paper::PaperArgs),
     /// Synthesise ground motion (one channel from a PSD model, or the six channels of a site) to CSV.
     Synth(synth::SynthArgs),
     /// Estimate the PSD of a CSV signal per 1/3-decade band, optionally beside a model.
@@ -109,6 +115,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Command::Run(a) => run::run(a),
         Command::Analyze(a) => analyze::run(a),
         Command::Plot(a) => plot::run(a),
+        Command::Paper(a) => paper::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Psd(a) => psd::run(a),
         Command::Validate(a) => validate::run(a),
