@@ -273,9 +273,15 @@ impl SeenSpectrum<'_> {
 }
 
 /// A spectrum on quadrature nodes folded into `[0, 1/(2Δ)]`, for a signal sampled every
-/// `interval_s = Δ`: each node above the Nyquist frequency adds its mass `w·S` to the base-band
-/// node nearest its alias. Returns the base-band nodes `(f, w, P)`. (The statistics of a sampled
-/// record depend on the folded spectrum only.)
+/// `interval_s = Δ`; returns the base-band nodes `(f, w, P)`. (The statistics of a sampled record
+/// depend on the folded spectrum only.)
+///
+/// Density-preserving: each node above the Nyquist frequency stands for its cell (the nodes'
+/// midpoints partition the axis) carrying its mass `w·S`; the cell is folded piecewise (between consecutive
+/// multiples of the Nyquist frequency the fold is monotonic) and its density added to the
+/// base-band nodes it covers, in proportion to the overlap with their own cells; whole periods
+/// of the sampling rate in a wide cell cover the base band twice each, uniformly. So a flat
+/// alias stays flat and `∫P²` is kept (putting a cell's mass on one node would inflate it).
 pub fn fold_to_baseband(
     f_hz: &[f64],
     weight: &[f64],
@@ -287,29 +293,78 @@ pub fn fold_to_baseband(
     let base: Vec<usize> = (0..f_hz.len()).filter(|&i| f_hz[i] <= nyq).collect();
     let ff: Vec<f64> = base.iter().map(|&i| f_hz[i]).collect();
     let ww: Vec<f64> = base.iter().map(|&i| weight[i]).collect();
-    let mut mass: Vec<f64> = base.iter().map(|&i| weight[i] * psd[i]).collect();
-    if !ff.is_empty() {
-        for i in 0..f_hz.len() {
-            if f_hz[i] <= nyq || psd[i] == 0.0 {
-                continue;
+    let mut pp: Vec<f64> = base.iter().map(|&i| psd[i]).collect();
+    if ff.is_empty() {
+        return (ff, ww, pp);
+    }
+    // Cells: the quadrature weights laid end to end from the grid's lower end (a panel's
+    // weights add up to its width), so every cell's width is its node's weight and a density is
+    // carried as it is. (Cells from the nodes' midpoints would not match the Gauss–Legendre
+    // weights near the panels' ends, where the aliases of the low base band come from.)
+    let m = f_hz.len();
+    let mut cell = Vec::with_capacity(m + 1);
+    let mut acc = f_hz[0] - 0.5 * weight[0];
+    cell.push(acc.max(0.0));
+    for &w in weight {
+        acc += w;
+        cell.push(acc);
+    }
+    let n = ff.len();
+    let mut edges: Vec<f64> = base.iter().map(|&i| cell[i]).collect();
+    edges[0] = 0.0;
+    edges.push(nyq);
+    let mut uniform = 0.0;
+    let add = |a: f64, b: f64, density: f64, pp: &mut Vec<f64>| {
+        // [a, b] inside [0, nyq]: add density × overlap/cell width to each cell it covers.
+        let (a, b) = if a <= b { (a, b) } else { (b, a) };
+        let start = edges.partition_point(|&e| e <= a).saturating_sub(1);
+        for j in start..n {
+            let (lo, hi) = (edges[j], edges[j + 1]);
+            if lo >= b {
+                break;
             }
-            let fa = fold_frequency(f_hz[i], rate);
-            let k = match ff.binary_search_by(|x| x.partial_cmp(&fa).expect("finite")) {
-                Ok(k) => k,
-                Err(0) => 0,
-                Err(k) if k >= ff.len() => ff.len() - 1,
-                Err(k) => {
-                    if fa - ff[k - 1] < ff[k] - fa {
-                        k - 1
-                    } else {
-                        k
-                    }
-                }
-            };
-            mass[k] += weight[i] * psd[i];
+            let ov = hi.min(b) - lo.max(a);
+            if ov > 0.0 && hi > lo {
+                pp[j] += density * ov / (hi - lo);
+            }
+        }
+    };
+    for i in 0..m {
+        if f_hz[i] <= nyq || psd[i] == 0.0 {
+            continue;
+        }
+        let (lo, hi) = (cell[i].max(nyq), cell[i + 1]);
+        if hi <= lo {
+            continue;
+        }
+        let density = weight[i] * psd[i] / (hi - lo);
+        let mut lo = lo;
+        let periods = ((hi - lo) / rate).floor();
+        if periods >= 1.0 {
+            uniform += 2.0 * periods * density;
+            lo += periods * rate;
+        }
+        // The rest, under one period: at most three monotonic pieces, between consecutive
+        // multiples of the Nyquist frequency.
+        let mut k = (lo / nyq).floor();
+        while lo < hi {
+            let end = ((k + 1.0) * nyq).min(hi);
+            if end > lo {
+                // fold each end inside its own half period (an end on a multiple of nyq folds to
+                // 0 or nyq by the half period's parity, not by rounding)
+                let fold = |x: f64| {
+                    let r = x - k * nyq;
+                    if (k as i64) % 2 == 0 { r } else { nyq - r }
+                };
+                add(fold(lo), fold(end), density, &mut pp);
+            }
+            lo = end;
+            k += 1.0;
         }
     }
-    let pp = mass.iter().zip(&ww).map(|(m, w)| m / w).collect();
+    for p in &mut pp {
+        *p += uniform;
+    }
     (ff, ww, pp)
 }
 
@@ -630,6 +685,28 @@ pub fn fold_frequency(f_hz: f64, rate_hz: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn folding_keeps_a_flat_alias_flat_and_the_power() {
+        // White S₀ to 1e4 Hz sampled every 10 ms: the folded density is S₀·(1e4/50) on
+        // [0, 50] Hz, flat, and the power is kept.
+        let breaks: Vec<f64> = (1..200).map(|k| 50.0 * k as f64).collect();
+        let g = SpectralGrid::new(1e-6, 1e4, &breaks);
+        let s = vec![2.0; g.f_hz.len()];
+        let (f, w, p) = fold_to_baseband(&g.f_hz, &g.weight, &s, 0.01);
+        let total: f64 = g.weight.iter().zip(&s).map(|(w, s)| w * s).sum();
+        let folded: f64 = w.iter().zip(&p).map(|(w, p)| w * p).sum();
+        assert!((folded / total - 1.0).abs() < 1e-3, "{folded} vs {total}");
+        let want = 2.0 * 1e4 / 50.0;
+        for (fi, pi) in f.iter().zip(&p) {
+            if *fi > 1e-3 && *fi < 49.0 {
+                assert!((pi / want - 1.0).abs() < 0.02, "f {fi}: {pi} vs {want}");
+            }
+        }
+        // ∫P² is that of the flat density (the nearest-node form inflated it).
+        let p2: f64 = w.iter().zip(&p).map(|(w, p)| w * p * p).sum();
+        assert!((p2 / (want * want * 50.0) - 1.0).abs() < 0.02, "{p2}");
+    }
 
     #[test]
     fn run_variance_of_white_noise_is_band_power_minus_mean() {
