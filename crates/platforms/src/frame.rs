@@ -137,6 +137,66 @@ pub fn apparent_tilt(accel_m_s2: [f64; 3], attitude_rad: [f64; 3]) -> [f64; 2] {
     ]
 }
 
+/// One of a platform's two leveling axes, with the ground channels that drive it: the tilt
+/// about north (`X`, attitude component 0) is read together with the acceleration along east,
+/// the tilt about east (`Y`, component 1) with the acceleration along north
+/// ([`apparent_tilt`]: `θx − a_y/g`, `θy + a_x/g`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LevelingAxis {
+    /// Tilt about north (θx).
+    X,
+    /// Tilt about east (θy).
+    Y,
+}
+
+impl LevelingAxis {
+    /// Both axes, `X` first.
+    pub const BOTH: [LevelingAxis; 2] = [LevelingAxis::X, LevelingAxis::Y];
+
+    /// The attitude component (0 for `X`, 1 for `Y`).
+    pub fn index(self) -> usize {
+        match self {
+            LevelingAxis::X => 0,
+            LevelingAxis::Y => 1,
+        }
+    }
+
+    /// `"x"` or `"y"` (for block and parameter names).
+    pub fn name(self) -> &'static str {
+        match self {
+            LevelingAxis::X => "x",
+            LevelingAxis::Y => "y",
+        }
+    }
+
+    /// The ground tilt channel of this axis ([`TILT_X`] or [`TILT_Y`]).
+    pub fn tilt_channel(self) -> usize {
+        match self {
+            LevelingAxis::X => TILT_X,
+            LevelingAxis::Y => TILT_Y,
+        }
+    }
+
+    /// The horizontal acceleration component `c` (0 north, 1 east; also the ground channel)
+    /// that reads as this axis's tilt, and its sign `σ`: the apparent tilt is `θ + σ·a_c/g`
+    /// (`X`: `(ACCEL_Y, −1)`, `Y`: `(ACCEL_X, +1)`), and a level sensor (accelerometer) along
+    /// the horizontal axis `c` reads it as `σ·f_c/g`.
+    pub fn tilt_accel(self) -> (usize, f64) {
+        match self {
+            LevelingAxis::X => (ACCEL_Y, -1.0),
+            LevelingAxis::Y => (ACCEL_X, 1.0),
+        }
+    }
+
+    /// The unit vector along the axis (north for `X`, east for `Y`), local coordinates.
+    pub fn unit(self) -> [f64; 3] {
+        match self {
+            LevelingAxis::X => [1.0, 0.0, 0.0],
+            LevelingAxis::Y => [0.0, 1.0, 0.0],
+        }
+    }
+}
+
 /// The rate sensed about a platform-fixed axis `axis` (unit vector in platform coordinates at
 /// nominal orientation): `(e + θ × e)·Ω + e·ω` (rad/s), first order. `earth_rate` is
 /// [`earth_rate_local`], `rate_rad_s` the platform's angular rate relative to the local frame.

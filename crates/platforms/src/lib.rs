@@ -49,8 +49,13 @@ pub mod stage;
 mod stream;
 pub mod transient;
 
-pub use blocks::{GroundInputs, GroundSource, LevelingDrive, LevelingServo, SpecificForce};
-pub use designs::{BareFloorParams, Design, LeadLagParams, MitLevelVialParams};
+pub use blocks::{
+    CaseAxes, GroundInputs, GroundSource, LevelingDrive, LevelingServo, SpecificForce,
+};
+pub use designs::{
+    ActiveOverPassiveParams, BareFloorParams, Design, GyroAccelServoParams, LeadLagParams,
+    MitLevelVialParams, PassiveInertiaParams,
+};
 pub use ground::GroundStream;
 pub use stage::{
     ATTITUDE_OUTPUT, DesignDef, GRAVITY_INPUT, GROUND_ACCEL_INPUT, GROUND_ATTITUDE_INPUT,

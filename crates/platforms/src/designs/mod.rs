@@ -4,14 +4,20 @@
 //! ground, linearity); adding one is a new file here plus one row in the `registry!` below —
 //! serde, the name list, `--help` text and validation all come from that row.
 
+pub mod active_over_passive;
 pub mod bare_floor;
+pub mod gyro_accel_servo;
 pub mod mit_level_vial;
+pub mod passive_inertia;
 
 use crate::PlatformError;
 use crate::stage::{DesignDef, GroundEntry, PlatformBuild};
 
+pub use active_over_passive::ActiveOverPassiveParams;
 pub use bare_floor::BareFloorParams;
+pub use gyro_accel_servo::GyroAccelServoParams;
 pub use mit_level_vial::{LeadLagParams, MitLevelVialParams};
+pub use passive_inertia::PassiveInertiaParams;
 
 crate::registry! {
     /// A platform design, named in kebab-case, with its parameters. Serialised as
@@ -20,6 +26,9 @@ crate::registry! {
     pub enum Design: DesignDef, "platform design" {
         "mit-level-vial" => MitLevelVial(MitLevelVialParams), "level vial → (network) → torque motor → platform on each leveling axis (the note's Figures 4–6, eqs. 1–3)";
         "bare-floor" => BareFloor(BareFloorParams), "the instrument bolted to the ground (no platform)";
+        "passive-inertia" => PassiveInertia(PassiveInertiaParams), "a mass and moment of inertia on springs: tilt and translation filtered, pendulum coupling (the note's Figures 2, 30; the Heath pendulum)";
+        "gyro-accel-servo" => GyroAccelServo(GyroAccelServoParams), "accelerometer at low frequency, gyro above, the floor above the servo's cutoff, on the MIT drive (the note's Figure 29)";
+        "active-over-passive" => ActiveOverPassive(ActiveOverPassiveParams), "the Figure 29 servo on a passive inertia stage (the note's Figure 31)";
     }
 }
 

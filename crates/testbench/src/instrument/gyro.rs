@@ -2,10 +2,9 @@
 //! its case geometry, and its indicated error (indicated rate minus the true Earth-rate
 //! component at the nominal orientation, eqs. 4–7).
 
-use nalgebra::DMatrix;
-use padsim_dynamics::{Block, Ctx, LinearModel, Outputs, PortSpec};
 use padsim_platforms::PlatformBuild;
-use padsim_platforms::frame::{DEG_PER_HR_RAD_S, cross, dot, earth_rate_local};
+pub use padsim_platforms::blocks::CaseAxes;
+use padsim_platforms::frame::{DEG_PER_HR_RAD_S, earth_rate_local};
 use padsim_sensors::{RateIntegratingGyro, RateIntegratingGyroParams};
 use serde::{Deserialize, Serialize};
 
@@ -149,155 +148,12 @@ impl InstrumentDef for GyroUnderTest {
     }
 }
 
-/// Resolves the platform's motion in the gyro's case axes.
-///
-/// - Inputs: `attitude` (3, rad), `rate` (3, rad/s), `specific_force` (3, m/s², platform frame),
-///   `earth_rate_nominal` (3, rad/s) — the Earth rate in case axes at the nominal orientation
-///   (a constant).
-/// - Outputs: `case_rate` (3, rad/s), the case's inertial rate in `[IA, OA, SRA]`;
-///   `case_force` (3, m/s²), the specific force in the same axes.
-/// - State: none. Parameters: the case axes `e_i` (rows) and the Earth-rate vector Ω (local).
-/// - Equation (small angles, see `padsim_platforms::frame`): `case_rate_i = nominal_i +
-///   (e_i × Ω)·θ + e_i·ω`, since a case axis `e_i` tilted by θ points along `e_i + θ × e_i` and
-///   `(θ × e_i)·Ω = θ·(e_i × Ω)`; `case_force_i = e_i·f`. For IA east this is
-///   `ω_IA = −ω_E(ψ cos λ + θx sin λ) + θ̇y` (eqs. 4–7 with the platform's own rate added).
-/// - Linear model: exact.
-#[derive(Clone, Debug)]
-pub struct CaseAxes {
-    axes: [[f64; 3]; 3],
-    earth_rate: [f64; 3],
-    /// `e_i × Ω`, the attitude coefficients of `case_rate_i`.
-    pickup: [[f64; 3]; 3],
-}
-
-impl CaseAxes {
-    /// Case axes `axes` (rows, platform coordinates), Earth rate `earth_rate` (local frame).
-    pub fn new(axes: [[f64; 3]; 3], earth_rate: [f64; 3]) -> Self {
-        let pickup = [
-            cross(axes[0], earth_rate),
-            cross(axes[1], earth_rate),
-            cross(axes[2], earth_rate),
-        ];
-        CaseAxes {
-            axes,
-            earth_rate,
-            pickup,
-        }
-    }
-
-    /// The nominal Earth rate in case axes, `e_i·Ω`.
-    pub fn nominal_rate(&self) -> [f64; 3] {
-        [
-            dot(self.axes[0], self.earth_rate),
-            dot(self.axes[1], self.earth_rate),
-            dot(self.axes[2], self.earth_rate),
-        ]
-    }
-
-    fn matrix(&self) -> DMatrix<f64> {
-        // rows: case_rate(3), case_force(3); cols: attitude(3), rate(3), force(3), nominal(3)
-        let mut d = DMatrix::zeros(6, 12);
-        for i in 0..3 {
-            for j in 0..3 {
-                d[(i, j)] = self.pickup[i][j];
-                d[(i, 3 + j)] = self.axes[i][j];
-                d[(3 + i, 6 + j)] = self.axes[i][j];
-            }
-            d[(i, 9 + i)] = 1.0;
-        }
-        d
-    }
-}
-
-impl Block for CaseAxes {
-    fn input_ports(&self) -> Vec<PortSpec> {
-        vec![
-            PortSpec::new("attitude", 3, "rad"),
-            PortSpec::new("rate", 3, "rad/s"),
-            PortSpec::new("specific_force", 3, "m/s^2"),
-            PortSpec::new("earth_rate_nominal", 3, "rad/s"),
-        ]
-    }
-    fn output_ports(&self) -> Vec<PortSpec> {
-        vec![
-            PortSpec::new("case_rate", 3, "rad/s"),
-            PortSpec::new("case_force", 3, "m/s^2"),
-        ]
-    }
-    fn direct_feedthrough(&self, input: usize, output: usize) -> bool {
-        matches!((input, output), (0, 0) | (1, 0) | (3, 0) | (2, 1))
-    }
-    fn outputs(&self, cx: &Ctx, y: &mut Outputs) {
-        let (th, w, f, nom) = (cx.input(0), cx.input(1), cx.input(2), cx.input(3));
-        let out = &mut *y.data;
-        for i in 0..3 {
-            let (e, k) = (&self.axes[i], &self.pickup[i]);
-            out[i] = nom[i]
-                + k[0] * th[0]
-                + k[1] * th[1]
-                + k[2] * th[2]
-                + e[0] * w[0]
-                + e[1] * w[1]
-                + e[2] * w[2];
-            out[3 + i] = e[0] * f[0] + e[1] * f[1] + e[2] * f[2];
-        }
-    }
-    fn linear_model(&self) -> Option<LinearModel> {
-        Some(LinearModel {
-            a: DMatrix::zeros(0, 0),
-            b: DMatrix::zeros(0, 12),
-            c: DMatrix::zeros(6, 0),
-            d: self.matrix(),
-        })
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{Matrix3, Rotation3, Vector3};
     use padsim_dynamics::{Integrator, NoObserver, SimOptions};
     use padsim_platforms::frame::{ARCSEC_RAD, EARTH_RATE_RAD_S, TILT_X, TILT_Y};
     use padsim_platforms::{Design, GROUND_BLOCK, GroundEntry, SignalStream};
-    use padsim_sensors::earth_rate_in_case;
-
-    #[test]
-    fn case_axes_match_the_exact_rotation_to_first_order() {
-        // Independent reference: sensors' earth_rate_in_case with the case axes rotated
-        // exactly (Rotation3 of the attitude vector).
-        for lat_deg in [0.0, 42.4, 90.0] {
-            let lat = f64::to_radians(lat_deg);
-            let gut = GyroUnderTest::default();
-            let axes = gut.case_axes();
-            let om = earth_rate_local(lat);
-            let ca = CaseAxes::new(axes, om);
-            let th = [3e-6, -5e-6, 7e-6];
-            let rot = Rotation3::from_scaled_axis(Vector3::new(th[0], th[1], th[2]));
-            let rows: Vec<Vector3<f64>> = axes
-                .iter()
-                .map(|e| rot * Vector3::new(e[0], e[1], e[2]))
-                .collect();
-            let case_from_local = Matrix3::from_rows(&[
-                rows[0].transpose(),
-                rows[1].transpose(),
-                rows[2].transpose(),
-            ]);
-            let exact = earth_rate_in_case(lat, &case_from_local);
-            let d = ca.matrix();
-            let nominal = ca.nominal_rate();
-            for i in 0..3 {
-                let lin = nominal[i] + (0..3).map(|j| d[(i, j)] * th[j]).sum::<f64>();
-                // The first-order form drops the rotation's second-order terms: the remainder
-                // is at most |θ|²·ω_E (|θ| ≈ 9e-6 rad here).
-                let tol = dot(th, th) * EARTH_RATE_RAD_S;
-                assert!(
-                    (lin - exact[i]).abs() < tol,
-                    "lat {lat_deg}, axis {i}: {lin} vs {}",
-                    exact[i]
-                );
-            }
-        }
-    }
 
     /// The bare floor tilted by a constant `tilt` on `channel`: the steady filtered error.
     fn steady_error(latitude_deg: f64, channel: usize, tilt_rad: f64) -> f64 {
