@@ -677,3 +677,425 @@ impl DesignDef for GyroAccelServoParams {
         self.stage_is_linear()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Design;
+    use crate::stage::{
+        ATTITUDE_OUTPUT, GROUND_ACCEL_INPUT, GROUND_ATTITUDE_INPUT, GROUND_RATE_INPUT, GroundEntry,
+    };
+    use padsim_dynamics::{Diagram, frequency_response, linearize, poles};
+
+    fn linearised(p: &GyroAccelServoParams) -> (Diagram, LinearModel) {
+        let pd = Design::GyroAccelServo(p.clone())
+            .build(GroundEntry::Exported)
+            .unwrap()
+            .build()
+            .unwrap();
+        let lm = linearize(&pd.diagram, &pd.operating_point()).unwrap();
+        (pd.diagram, lm)
+    }
+
+    fn h(d: &Diagram, lm: &LinearModel, input: &str, i: usize, o: usize, f: f64) -> Complex<f64> {
+        let col = d.input_offset(input).unwrap() + i;
+        let row = d.output_offset(ATTITUDE_OUTPUT).unwrap() + o;
+        frequency_response(lm, col, row, f).unwrap()
+    }
+
+    /// δ over a ground tilt: the attitude input plus s times the rate input.
+    fn from_tilt(d: &Diagram, lm: &LinearModel, axis: LevelingAxis, f: f64) -> Complex<f64> {
+        let s = Complex::new(0.0, 2.0 * PI * f);
+        let i = axis.index();
+        h(d, lm, GROUND_ATTITUDE_INPUT, i, i, f) + s * h(d, lm, GROUND_RATE_INPUT, i, i, f)
+    }
+
+    fn from_accel_g(d: &Diagram, lm: &LinearModel, axis: LevelingAxis, f: f64) -> Complex<f64> {
+        let (ch, _) = axis.tilt_accel();
+        h(d, lm, GROUND_ACCEL_INPUT, ch, axis.index(), f) * STANDARD_GRAVITY_M_S2
+    }
+
+    /// At the equator, with no IA g-sensitivity, neither axis feeds the other's loop.
+    fn decoupled() -> GyroAccelServoParams {
+        let mut p = GyroAccelServoParams {
+            earth_rate_latitude_deg: 0.0,
+            ..Default::default()
+        };
+        p.gyro.g_sensitivity_ia_deg_per_hr_per_g = 0.0;
+        p
+    }
+
+    const FREQS: [f64; 11] = [
+        1e-5, 1e-4, 5e-4, 1.5e-3, 5e-3, 0.02, 0.048, 0.1, 0.3, 1.0, 5.0,
+    ];
+
+    fn rel(a: Complex<f64>, b: Complex<f64>) -> f64 {
+        (a - b).norm() / b.norm()
+    }
+
+    #[test]
+    fn closed_forms_equal_the_linearised_diagram_where_the_axes_decouple() {
+        // At the equator with no IA g-sensitivity neither axis feeds the other's loop, so the
+        // per-axis closed forms are exact; with all three networks too.
+        let mut with_networks = decoupled();
+        with_networks.erection_network = Some(LeadLagParams {
+            lead_time_constant_s: 20.0,
+            lag_time_constant_s: 200.0,
+        });
+        with_networks.gyro_network = Some(LeadLagParams {
+            lead_time_constant_s: 0.0,
+            lag_time_constant_s: 0.05,
+        });
+        with_networks.servo_network = Some(LeadLagParams {
+            lead_time_constant_s: 4.0,
+            lag_time_constant_s: 1.0,
+        });
+        for p in [decoupled(), with_networks] {
+            p.validate().unwrap();
+            let (d, lm) = linearised(&p);
+            for axis in LevelingAxis::BOTH {
+                for f in FREQS {
+                    let (a, b) = (from_tilt(&d, &lm, axis, f), p.delta_over_theta(axis, f));
+                    assert!(rel(a, b) < 1e-9, "{axis:?} {f} Hz δ/θ₀: {a} vs {b}");
+                    let (a, b) = (
+                        from_accel_g(&d, &lm, axis, f),
+                        p.delta_over_accel_g(axis, f),
+                    );
+                    assert!(rel(a, b) < 1e-9, "{axis:?} {f} Hz δ/(a/g): {a} vs {b}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn at_the_reference_latitude_the_earth_rate_cross_couplings_stay_below_1e_4() {
+        // The control gyros pick up the other axis's tilt through the Earth rate (ω_E/K ~ 1e-2,
+        // twice) and through their IA g-sensitivity.
+        let p = GyroAccelServoParams::default();
+        let (d, lm) = linearised(&p);
+        let mut worst: f64 = 0.0;
+        for axis in LevelingAxis::BOTH {
+            for f in FREQS {
+                worst = worst.max(rel(
+                    from_tilt(&d, &lm, axis, f),
+                    p.delta_over_theta(axis, f),
+                ));
+                worst = worst.max(rel(
+                    from_accel_g(&d, &lm, axis, f),
+                    p.delta_over_accel_g(axis, f),
+                ));
+            }
+        }
+        assert!(worst < 1e-4, "{worst:.2e}");
+    }
+
+    #[test]
+    fn accelerometer_below_the_transition_gyro_above_floor_above_the_cutoff() {
+        let p = GyroAccelServoParams::default();
+        for axis in LevelingAxis::BOTH {
+            let (_, sigma) = axis.tilt_accel();
+            // Low frequency: the platform holds the apparent vertical (δ = −α/g = −σ·a/g) and
+            // rejects the ground's tilt.
+            let a = p.delta_over_accel_g(axis, 1e-6);
+            assert!(
+                (a - Complex::new(-sigma, 0.0)).norm() < 1e-3,
+                "{axis:?}: {a}"
+            );
+            assert!(p.delta_over_theta(axis, 1e-4).norm() < 5e-3);
+            // Between the transition (1.5e-3 Hz) and the cutoff (0.047 Hz) the gyro holds it:
+            // tilt rejected, acceleration filtered.
+            assert!(p.delta_over_theta(axis, 5e-3).norm() < 0.1);
+            assert!(p.delta_over_accel_g(axis, 0.02).norm() < 0.1);
+            // Above the cutoff the platform is on the floor.
+            assert!((p.delta_over_theta(axis, 5.0) - 1.0).norm() < 1e-3);
+            assert!(p.delta_over_accel_g(axis, 5.0).norm() < 1e-6);
+        }
+        // The gyro loop crosses 1 at 0.3 rad/s with 45° of phase margin; transition 0.0015 Hz.
+        let fc = p.gyro_loop_bandwidth_hz();
+        assert!((2.0 * PI * fc - 0.2978).abs() < 1e-3, "{fc}");
+        assert!((p.gyro_loop(fc).norm() - 1.0).abs() < 1e-9);
+        let margin = 180.0 + p.gyro_loop(fc).arg().to_degrees();
+        assert!((margin - 45.0).abs() < 1.0, "{margin}");
+        assert!((p.transition_freq_hz() - 0.0015).abs() < 1e-12);
+    }
+
+    #[test]
+    fn poles_of_the_diagram_are_the_roots_of_the_loop_polynomials() {
+        let p = decoupled();
+        let (_, lm) = linearised(&p);
+        let pl = poles(&lm).unwrap();
+        // Per axis: the drive (2), the gyro's float (2), the accelerometer (1).
+        assert_eq!(pl.len(), 10, "{pl:?}");
+        let eval = |a: &[f64], s: Complex<f64>| {
+            a.iter()
+                .rev()
+                .fold(Complex::new(0.0, 0.0), |acc, &c| acc * s + c)
+        };
+        // Residual relative to the polynomial's terms at |s|.
+        let size = |a: &[f64], s: Complex<f64>| {
+            a.iter()
+                .enumerate()
+                .map(|(k, c)| c.abs() * s.norm().powi(k as i32))
+                .sum::<f64>()
+        };
+        let (px, py) = (
+            p.characteristic_polynomial(LevelingAxis::X),
+            p.characteristic_polynomial(LevelingAxis::Y),
+        );
+        for s in &pl {
+            let r =
+                (eval(&px, *s).norm() / size(&px, *s)).min(eval(&py, *s).norm() / size(&py, *s));
+            assert!(r < 1e-9, "pole {s}: residual {r:.2e}");
+            assert!(s.re < 0.0);
+        }
+        // And the loop poles of each axis are among the diagram's.
+        for axis in LevelingAxis::BOTH {
+            for r in p.loop_poles(axis).unwrap() {
+                let near = pl
+                    .iter()
+                    .map(|s| (s - r).norm())
+                    .fold(f64::INFINITY, f64::min);
+                assert!(
+                    near < 1e-6 * r.norm().max(1e-3),
+                    "{axis:?} root {r}: {near}"
+                );
+            }
+        }
+    }
+
+    /// The stage built without validation (the sensors still check theirs).
+    fn linearised_unchecked(p: &GyroAccelServoParams) -> LinearModel {
+        let mut pb = PlatformBuild::on_ground(NAME, GroundEntry::Exported);
+        let base = pb.top;
+        pb.top = build_stage(p, NAME, PREFIX, &mut pb, base).unwrap();
+        pb.export_top();
+        let pd = pb.build().unwrap();
+        linearize(&pd.diagram, &pd.operating_point()).unwrap()
+    }
+
+    #[test]
+    fn stability_check_agrees_with_the_eigenvalues_of_the_diagram() {
+        let mut seen = (0, 0);
+        for ks_h in [0.05, 0.4, 2.0, 4.0, 5.0, 6.0, 10.0] {
+            for t in [0.5, 3.0] {
+                let p = GyroAccelServoParams {
+                    servo_gain_per_s: ks_h,
+                    inertia_over_damping_s: t,
+                    ..decoupled()
+                };
+                let max_re = poles(&linearised_unchecked(&p))
+                    .unwrap()
+                    .iter()
+                    .fold(f64::NEG_INFINITY, |m, s| m.max(s.re));
+                let stable = LevelingAxis::BOTH
+                    .iter()
+                    .all(|&a| p.loop_poles(a).unwrap().iter().all(|s| s.re < 0.0));
+                assert_eq!(
+                    stable,
+                    max_re < 0.0,
+                    "K_s h {ks_h}, I/C {t}: max Re {max_re}"
+                );
+                if stable {
+                    seen.0 += 1
+                } else {
+                    seen.1 += 1
+                }
+                if !stable {
+                    let e = p.validate().unwrap_err().to_string();
+                    assert!(
+                        e.contains("`servo_gain_per_s`")
+                            && e.contains("unstable")
+                            && e.contains("Re ≥ 0"),
+                        "{e}"
+                    );
+                }
+            }
+        }
+        assert!(seen.0 > 0 && seen.1 > 0, "{seen:?}");
+    }
+
+    #[test]
+    fn bad_parameters_are_refused_naming_the_key() {
+        type Edit = fn(&mut GyroAccelServoParams);
+        let cases: Vec<(Edit, &str)> = vec![
+            (|p| p.gyro.time_constant_s = -0.2, "gyro.time_constant_s"),
+            (|p| p.gyro.loop_mode = GyroLoop::RateLoop, "gyro.loop_mode"),
+            (
+                |p| p.accelerometer.time_constant_s = 0.0,
+                "accelerometer.time_constant_s",
+            ),
+            (
+                |p| p.accelerometer.angular_accel_sensitivity_m = 0.1,
+                "accelerometer.angular_accel_sensitivity_m",
+            ),
+            (|p| p.erection_gain_per_s = -0.01, "erection_gain_per_s"),
+            (|p| p.servo_gain_per_s = 0.0, "servo_gain_per_s"),
+            (
+                |p| p.inertia_over_damping_s = f64::NAN,
+                "inertia_over_damping_s",
+            ),
+            (
+                |p| p.earth_rate_latitude_deg = 91.0,
+                "earth_rate_latitude_deg",
+            ),
+            (
+                |p| {
+                    p.servo_network = Some(LeadLagParams {
+                        lead_time_constant_s: 1.0,
+                        lag_time_constant_s: 0.0,
+                    })
+                },
+                "servo_network.lag_time_constant_s",
+            ),
+            (
+                |p| {
+                    p.erection_network = Some(LeadLagParams {
+                        lead_time_constant_s: -1.0,
+                        lag_time_constant_s: 1.0,
+                    })
+                },
+                "erection_network.lead_time_constant_s",
+            ),
+            // The transition (K/2π = 0.16 Hz) above the gyro loop's bandwidth (0.047 Hz).
+            (|p| p.erection_gain_per_s = 1.0, "erection_gain_per_s"),
+            // Beyond the cubic's Routh limit (T + τg)/(Tτg) = 5.33 1/s.
+            (|p| p.servo_gain_per_s = 6.0, "servo_gain_per_s"),
+        ];
+        for (edit, key) in cases {
+            let mut p = GyroAccelServoParams::default();
+            edit(&mut p);
+            let e = p.validate().unwrap_err().to_string();
+            assert!(
+                e.contains(&format!("parameter `{key}`")) && e.contains(NAME),
+                "{key}: {e}"
+            );
+        }
+        let p = GyroAccelServoParams {
+            erection_gain_per_s: 1.0,
+            ..Default::default()
+        };
+        let e = p.validate().unwrap_err().to_string();
+        assert!(
+            e.contains("transition frequency") && e.contains("bandwidth"),
+            "{e}"
+        );
+        let p = GyroAccelServoParams {
+            servo_gain_per_s: 6.0,
+            ..Default::default()
+        };
+        let e = p.validate().unwrap_err().to_string();
+        assert!(e.contains("poles") && e.contains("Re ≥ 0"), "{e}");
+        let e = p
+            .validate_at("active-over-passive", "active.")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`active.servo_gain_per_s`"), "{e}");
+    }
+
+    #[test]
+    fn sensor_noise_terms_are_named_disturbances() {
+        let pb = Design::GyroAccelServo(GyroAccelServoParams::default())
+            .build(GroundEntry::Stream)
+            .unwrap();
+        let names: Vec<&str> = pb.disturbances.iter().map(|d| d.name.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "active/gyro_x/bias_instability",
+                "active/gyro_y/bias_instability"
+            ]
+        );
+        let mut p = GyroAccelServoParams::default();
+        p.accelerometer.vrw_ug_per_sqrt_hz = 1.0;
+        p.gyro.arw_deg_per_sqrt_hr = 1e-4;
+        let pb = Design::GyroAccelServo(p)
+            .build(GroundEntry::Exported)
+            .unwrap();
+        let names: Vec<&str> = pb.disturbances.iter().map(|d| d.name.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "active/gyro_x/arw",
+                "active/gyro_x/bias_instability",
+                "active/accel_x/vrw",
+                "active/gyro_y/arw",
+                "active/gyro_y/bias_instability",
+                "active/accel_y/vrw"
+            ]
+        );
+        assert!(Design::GyroAccelServo(GyroAccelServoParams::default()).is_linear());
+        let mut p = GyroAccelServoParams::default();
+        p.accelerometer.threshold_ug = 1.0;
+        assert!(!Design::GyroAccelServo(p).is_linear());
+    }
+
+    #[test]
+    fn a_still_ground_leaves_the_platform_level_earth_rate_compensated() {
+        // The control gyros feel the Earth's rate; torqued by its nominal component they hold
+        // the platform level on a still ground (what remains is the float's start-up transient,
+        // τg·ω_OA/h ≈ 3e-8 rad, decaying with the slowest loop pole).
+        use crate::{GROUND_BLOCK, SignalStream};
+        use padsim_dynamics::{Integrator, NoObserver, SimOptions};
+        let mut p = GyroAccelServoParams::default();
+        p.gyro.bias_instability_deg_per_hr = 0.0;
+        let pd = Design::GyroAccelServo(p)
+            .build(GroundEntry::Stream)
+            .unwrap()
+            .build()
+            .unwrap();
+        let mut sim = pd
+            .simulator(SimOptions {
+                step_s: 0.05,
+                method: Integrator::Rk4,
+                seed: 1,
+                t0_s: 0.0,
+            })
+            .unwrap();
+        sim.attach_stream(GROUND_BLOCK, Box::new(SignalStream::new(20.0, |_, _| {})))
+            .unwrap();
+        sim.run_steps(40_000, &mut NoObserver).unwrap(); // 2000 s
+        let d = sim.output(ATTITUDE_OUTPUT);
+        assert!(d[0].abs() < 1e-11 && d[1].abs() < 1e-11, "{d:?}");
+    }
+
+    #[test]
+    fn params_are_strict_serde_with_defaults() {
+        let d: Design = toml::from_str(
+            "name = \"gyro-accel-servo\"\n[params]\nservo_gain_per_s = 0.3\n[params.gyro]\ntime_constant_s = 0.7\nloop_mode = \"open-loop\"\n[params.erection_network]\nlead_time_constant_s = 0.0\nlag_time_constant_s = 100.0\n",
+        )
+        .unwrap();
+        match &d {
+            Design::GyroAccelServo(p) => {
+                assert_eq!(p.gyro.time_constant_s, 0.7);
+                assert_eq!(p.gyro.gain, 330.0);
+                assert_eq!(p.inertia_over_damping_s, 3.0);
+                assert_eq!(
+                    p.erection_network.as_ref().unwrap().lag_time_constant_s,
+                    100.0
+                );
+                p.validate().unwrap();
+            }
+            _ => unreachable!(),
+        }
+        let e =
+            toml::from_str::<Design>("name = \"gyro-accel-servo\"\n[params]\nservo_gain = 1.0\n")
+                .unwrap_err()
+                .to_string();
+        assert!(e.contains("servo_gain"), "{e}");
+        // A gyro table must name its loop mode: its own default is the rate loop.
+        let d: Design =
+            toml::from_str("name = \"gyro-accel-servo\"\n[params.gyro]\ngain = 300.0\n").unwrap();
+        assert!(
+            d.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("gyro.loop_mode")
+        );
+        let j = serde_json::to_string(&Design::GyroAccelServo(GyroAccelServoParams::default()))
+            .unwrap();
+        assert_eq!(
+            serde_json::from_str::<Design>(&j).unwrap(),
+            Design::GyroAccelServo(GyroAccelServoParams::default())
+        );
+    }
+}

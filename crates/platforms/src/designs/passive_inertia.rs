@@ -1119,8 +1119,10 @@ mod tests {
         let mut seen = (0, 0);
         for ell in [-0.4, -0.2, -0.05, 0.0, 0.1, 0.3] {
             for f_rot in [0.1, 0.3, 0.6, 1.0, 2.0, 4.0] {
-                let mut p = PassiveInertiaParams::default();
-                p.suspension_height_m = ell;
+                let mut p = PassiveInertiaParams {
+                    suspension_height_m: ell,
+                    ..Default::default()
+                };
                 p.axis_x.rotation.natural_freq_hz = f_rot;
                 p.axis_x.rotation.damping_ratio = 0.3;
                 let c = p.coefficients(LevelingAxis::X);
@@ -1245,47 +1247,45 @@ mod tests {
 
     #[test]
     fn bad_parameters_are_refused_naming_the_key() {
-        let cases: Vec<(Box<dyn Fn(&mut PassiveInertiaParams)>, &str)> = vec![
-            (Box::new(|p| p.mass_kg = 0.0), "mass_kg"),
+        type Edit = fn(&mut PassiveInertiaParams);
+        let cases: Vec<(Edit, &str)> = vec![
+            (|p| p.mass_kg = 0.0, "mass_kg"),
             (
-                Box::new(|p| p.axis_x.translation.natural_freq_hz = -1.0),
+                |p| p.axis_x.translation.natural_freq_hz = -1.0,
                 "axis_x.translation.natural_freq_hz",
             ),
             (
-                Box::new(|p| p.axis_y.rotation.natural_freq_hz = -0.2),
+                |p| p.axis_y.rotation.natural_freq_hz = -0.2,
                 "axis_y.rotation.natural_freq_hz",
             ),
             (
-                Box::new(|p| p.axis_x.rotation.damping_ratio = -0.1),
+                |p| p.axis_x.rotation.damping_ratio = -0.1,
                 "axis_x.rotation.damping_ratio",
             ),
             (
-                Box::new(|p| p.axis_y.translation.damping_ratio = f64::NAN),
+                |p| p.axis_y.translation.damping_ratio = f64::NAN,
                 "axis_y.translation.damping_ratio",
             ),
             (
-                Box::new(|p| p.axis_y.radius_of_gyration_m = 0.0),
+                |p| p.axis_y.radius_of_gyration_m = 0.0,
                 "axis_y.radius_of_gyration_m",
             ),
             (
-                Box::new(|p| p.suspension_height_m = f64::INFINITY),
+                |p| p.suspension_height_m = f64::INFINITY,
                 "suspension_height_m",
             ),
+            (|p| p.vertical.damping_ratio = 0.0, "vertical.damping_ratio"),
             (
-                Box::new(|p| p.vertical.damping_ratio = 0.0),
-                "vertical.damping_ratio",
-            ),
-            (
-                Box::new(|p| p.disturbance_force.rms_fraction_of_weight = -1e-5),
+                |p| p.disturbance_force.rms_fraction_of_weight = -1e-5,
                 "disturbance_force.rms_fraction_of_weight",
             ),
             (
-                Box::new(|p| p.disturbance_torque.correlation_time_s = 0.0),
+                |p| p.disturbance_torque.correlation_time_s = 0.0,
                 "disturbance_torque.correlation_time_s",
             ),
             // Hung 0.5 m below its suspension point: gravity alone rocks it at 1.58 Hz.
             (
-                Box::new(|p| p.suspension_height_m = 0.5),
+                |p| p.suspension_height_m = 0.5,
                 "axis_x.rotation.natural_freq_hz",
             ),
         ];
@@ -1300,8 +1300,10 @@ mod tests {
         }
         // Supported 1 m below its CM with a soft rotation: it tips over (a0 < 0), and the
         // message lists the unstable pole.
-        let mut p = PassiveInertiaParams::default();
-        p.suspension_height_m = -0.1;
+        let mut p = PassiveInertiaParams {
+            suspension_height_m: -0.1,
+            ..Default::default()
+        };
         p.axis_x.rotation.natural_freq_hz = 0.15;
         let e = p.validate().unwrap_err().to_string();
         assert!(
@@ -1315,8 +1317,10 @@ mod tests {
         let e = p.validate().unwrap_err().to_string();
         assert!(e.contains("`axis_y`") && e.contains("poles"), "{e}");
         // Under active-over-passive the path is prefixed.
-        let mut p = PassiveInertiaParams::default();
-        p.mass_kg = -1.0;
+        let p = PassiveInertiaParams {
+            mass_kg: -1.0,
+            ..Default::default()
+        };
         let e = p
             .validate_at("active-over-passive", "passive.")
             .unwrap_err()
