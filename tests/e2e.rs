@@ -4,10 +4,14 @@
 //! statistical error).
 
 mod e2e {
+    pub mod active_over_passive;
     pub mod budget;
     pub mod drift_test;
+    pub mod gyro_accel_servo;
     pub mod mit_response;
+    pub mod passive_inertia;
     pub mod scenarios;
+    pub mod sine_response;
     pub mod spec_and_determinism;
     pub mod threshold;
     pub mod walker;
