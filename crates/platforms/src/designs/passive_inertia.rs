@@ -645,13 +645,32 @@ pub mod suspension_ports {
 /// - Parameters: the per-unit-mass coefficients of [`PassiveInertiaParams`] (k/M, c/M, k_θ/I,
 ///   c_θ/I, ℓ, ρ, M).
 /// - Equations: the module docs' (Figures 2, 30–31; the note prints none).
-/// - Linear model: exact; the block evaluates that very model.
+/// - Linear model: exact; the block evaluates that very model (its non-zero entries).
 #[derive(Clone, Debug)]
 pub struct PassiveSuspension {
     model: LinearModel,
     ports: Vec<PortSpec>,
     /// First column of each input port in the stacked input vector.
     col: Vec<usize>,
+    /// The non-zero entries of `[C D]` and `[A B]`, evaluated in a step (the matrices are
+    /// mostly zeros).
+    out_terms: Vec<Term>,
+    deriv_terms: Vec<Term>,
+}
+
+/// One non-zero entry of a block's linear model: `row += coef · source`.
+#[derive(Clone, Copy, Debug)]
+struct Term {
+    row: usize,
+    source: Source,
+    coef: f64,
+}
+
+/// What a [`Term`] multiplies: a continuous state, or an element of an input port.
+#[derive(Clone, Copy, Debug)]
+enum Source {
+    State(usize),
+    Input { port: usize, element: usize },
 }
 
 /// Offsets of the attitude, rate and acceleration in the stacked inputs (base) and outputs.
@@ -735,23 +754,55 @@ impl PassiveSuspension {
         // The azimuth follows the base.
         d[(OFF_ATT + 2, OFF_ATT + 2)] = 1.0;
         d[(OFF_RATE + 2, OFF_RATE + 2)] = 1.0;
+        let terms = |x: &DMatrix<f64>, u: &DMatrix<f64>| {
+            let mut t = Vec::new();
+            for row in 0..x.nrows() {
+                for j in 0..x.ncols() {
+                    if x[(row, j)] != 0.0 {
+                        t.push(Term {
+                            row,
+                            source: Source::State(j),
+                            coef: x[(row, j)],
+                        });
+                    }
+                }
+                for (port, (spec, &c0)) in ports.iter().zip(&col).enumerate() {
+                    for element in 0..spec.size {
+                        let v = u[(row, c0 + element)];
+                        if v != 0.0 {
+                            t.push(Term {
+                                row,
+                                source: Source::Input { port, element },
+                                coef: v,
+                            });
+                        }
+                    }
+                }
+            }
+            t
+        };
+        let out_terms = terms(&c, &d);
+        let deriv_terms = terms(&a, &b);
         PassiveSuspension {
             model: LinearModel { a, b, c, d },
             ports,
             col,
+            out_terms,
+            deriv_terms,
         }
     }
 
-    /// `Σ_j M[(row, j)] u_j` over the stacked inputs.
+    /// `v = Σ terms` over the state `xc` and the inputs of `cx`.
     #[inline]
-    fn input_term(&self, m: &DMatrix<f64>, row: usize, cx: &Ctx) -> f64 {
-        let mut v = 0.0;
-        for (p, &c0) in self.col.iter().enumerate() {
-            for (k, u) in cx.input(p).iter().enumerate() {
-                v += m[(row, c0 + k)] * u;
-            }
+    fn eval(terms: &[Term], cx: &Ctx, v: &mut [f64]) {
+        v.fill(0.0);
+        for t in terms {
+            let x = match t.source {
+                Source::State(j) => cx.xc[j],
+                Source::Input { port, element } => cx.input(port)[element],
+            };
+            v[t.row] += t.coef * x;
         }
-        v
     }
 }
 
@@ -776,24 +827,10 @@ impl Block for PassiveSuspension {
         (r0..r1).any(|r| (c0..c1).any(|c| self.model.d[(r, c)] != 0.0))
     }
     fn outputs(&self, cx: &Ctx, y: &mut Outputs) {
-        let m = &self.model;
-        for (i, out) in y.data.iter_mut().enumerate() {
-            let mut v = self.input_term(&m.d, i, cx);
-            for (j, x) in cx.xc.iter().enumerate() {
-                v += m.c[(i, j)] * x;
-            }
-            *out = v;
-        }
+        Self::eval(&self.out_terms, cx, y.data);
     }
     fn derivatives(&self, cx: &Ctx, dx: &mut [f64]) {
-        let m = &self.model;
-        for (i, out) in dx.iter_mut().enumerate() {
-            let mut v = self.input_term(&m.b, i, cx);
-            for (j, x) in cx.xc.iter().enumerate() {
-                v += m.a[(i, j)] * x;
-            }
-            *out = v;
-        }
+        Self::eval(&self.deriv_terms, cx, dx);
     }
     fn linear_model(&self) -> Option<LinearModel> {
         Some(self.model.clone())
