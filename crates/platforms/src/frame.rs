@@ -263,6 +263,24 @@ mod tests {
     }
 
     #[test]
+    fn leveling_axes_name_the_acceleration_that_reads_as_their_tilt() {
+        // apparent_tilt is θ + σ·a_c/g with (c, σ) = tilt_accel(), and a sensor along the
+        // horizontal c reads it as σ·f_c/g.
+        let g = STANDARD_GRAVITY_M_S2;
+        let th = [2e-6, -3e-6, 0.0];
+        for axis in LevelingAxis::BOTH {
+            let (c, sigma) = axis.tilt_accel();
+            let mut a = [0.0; 3];
+            a[c] = 4e-5;
+            let want = apparent_tilt(a, th)[axis.index()];
+            assert!((th[axis.index()] + sigma * a[c] / g - want).abs() < 1e-20);
+            assert!((sigma * specific_force(a, th)[c] / g - want).abs() < 1e-20);
+            assert_eq!(axis.tilt_channel(), TILT_X + axis.index());
+            assert_eq!(axis.unit()[axis.index()], 1.0);
+        }
+    }
+
+    #[test]
     fn acceleration_is_indistinguishable_from_tilt() {
         let g = STANDARD_GRAVITY_M_S2;
         let a = [0.0, 1e-4 * g, 0.0];

@@ -19,7 +19,7 @@
 //!               │                           τg θ̈ + θ̇ = h(δ̇ + ε_g − ω_cmd)   (inertial rate
 //!               │                                           │ float angle θ    − its nominal)
 //!               │                                      L₂(s)│
-//!               └── φ ◄── servo: (I/C) φ̈ + φ̇ = (K_s/h)·G(s)·L₂·θ
+//!               └── φ ◄── servo: (I/C) φ̈ + φ̇ = (K_g/h)·G(s)·L₂·θ
 //! ```
 //!
 //! The gyro's reference is erected to the apparent vertical by torquing it at `ω_cmd`: below the
@@ -30,7 +30,7 @@
 //! axis's tilt (`−a_y` for x, `+a_x` for y; [`LevelingAxis::tilt_accel`]).
 //!
 //! # Equations (the note prints only the result, below Figure 29)
-//! With `S(s) = (K_s/h)·h·G L₂/(s(1 + (I/C)s))`, `Q(s) = τg s² + s − hω_SRA` and
+//! With `S(s) = (K_g/h)·G L₂/(s(1 + (I/C)s))` (K_g = `servo_gain_per_s`), `Q(s) = τg s² + s − hω_SRA` and
 //! `M(s) = hK c₁ L₁/(1 + τa s) − hD_SRA` (c₁ the accelerometer's scale factor, `D_SRA` the gyro's
 //! g-sensitivity along its spin axis, which feels `−g(δ + α/g)`; `ω_SRA`, `c_OA` the nominal
 //! Earth rate along the gyro's spin axis and its pick-up `c_OA·δ` about the output axis, both
@@ -40,14 +40,20 @@
 //!  δ/θ₀    = Q / (Q + S·(h s − τg c_OA s + M))
 //!  δ/(α/g) = −S·M / (Q + S·(h s − τg c_OA s + M))
 //!  loop:  s(1+(I/C)s)·d_G d_L₂ (1+τa s) d_L₁ Q
-//!         + (K_s/h) n_G n_L₂ [ ((h − τg c_OA) s − hD_SRA)(1+τa s) d_L₁ + hK c₁ n_L₁ ] = 0
+//!         + (K_g/h) n_G n_L₂ [ ((h − τg c_OA) s − hD_SRA)(1+τa s) d_L₁ + hK c₁ n_L₁ ] = 0
 //! ```
 //!
-//! (`n`, `d`: numerator and denominator of each network). With a tight servo, no Earth-rate
-//! terms and `τg → 0` this is the note's Figure 29 result, `δ = [θ₀ + F·ξ]/(1 + F)` in terms of
-//! the servo loop `F = S·h` and the reference error
-//! `ξ = −[ε_g(1 + τa s) + K L ε_a]/(s(1 + τa s) + K L)` (the note writes it with its `F(S)`
-//! standing for `1/F`: its δ follows θ₀ where `F(S) → ∞`).
+//! (`n`, `d`: numerator and denominator of each network). With a tight servo and no Earth-rate
+//! terms this is the note's Figure 29 result, `δ = [θ₀ + F·ξ]/(1 + F)` in terms of the servo
+//! loop `F = S·h s/Q` and the gyro reference's error
+//! `ξ = −[ε_g(1 + τa s) + K L ε_a]/(s(1 + τa s) + K L)`, the note's ε_a being "the disturbance
+//! signal caused by horizontal acceleration", α/g here, and ε_g the gyro's drift (the note writes
+//! the result with its `F(S)` standing for `1/F`: its δ follows θ₀ where `F(S) → ∞`).
+//!
+//! For axis y the control gyro's spin axis points south and feels the Earth rate's north
+//! component: `−hω_SRA` = 0.018 1/s at 42.4° N makes its float a rate gyro below ~0.003 Hz, so
+//! that axis rejects slow ground tilt as `s` rather than `s²` (|δ/θ₀| = 3e-4 against 1e-6 for
+//! axis x at 1e-5 Hz). The linearised diagram has it; the closed form above includes it.
 //!
 //! # Parameters and assumptions
 //! The note names the parameters (τa, K, τg; filters L₁, L₂, G) but gives Figure 29 no values
@@ -55,7 +61,7 @@
 //! pickoff signal, G at the torque motor (as in the MIT platform, Figure 5); the drive and
 //! torque motor are the MIT platform's (I/C = 3 s; the note proposes Figure 29 as that platform
 //! "by the addition of a gyroscope instrument"); the transition frequency is Nortronics' 0.0015
-//! cps (Section I); the servo's gain puts the gyro loop's crossover at 0.3 rad/s (0.048 Hz, phase
+//! cps (Section I); the servo's gain puts the gyro loop's crossover at 0.3 rad/s (0.047 Hz, phase
 //! margin 45°). The control gyro is the note's reference instrument (0.1 millideg/hr drift,
 //! `sensors`' defaults) run open loop; the accelerometer is `sensors`' force-rebalance model with
 //! τa = 1 s (assumed: an output filter well above the transition, slow enough not to set the
@@ -120,10 +126,10 @@ pub struct GyroAccelServoParams {
     pub erection_network: Option<LeadLagParams>,
     /// L₂: network on the gyro's pickoff signal, before the servo. Default none.
     pub gyro_network: Option<LeadLagParams>,
-    /// The gyro loop's gain `K_s·h` (1/s): drive rate per radian of platform error the gyro
+    /// The gyro loop's gain `K_g` (1/s): drive rate per radian of platform error the gyro
     /// sees (the torque-motor gain over the drive's damping, `K₁/C`, times the gyro's gain h).
     /// Default 0.4 1/s: with I/C = 3 s and τg = 0.2 s the loop
-    /// `F = K_s h/(s(1 + (I/C)s)(1 + τg s))` crosses 1 at 0.3 rad/s with 45° of phase margin.
+    /// `F = K_g/(s(1 + (I/C)s)(1 + τg s))` crosses 1 at 0.3 rad/s with 45° of phase margin.
     pub servo_gain_per_s: f64,
     /// The drive's moment of inertia over damping, I/C (s). Default 3 s (the MIT platform's).
     pub inertia_over_damping_s: f64,
@@ -249,7 +255,7 @@ struct AxisLoop {
     /// Accelerometer τa (s) and scale factor c₁.
     tau_a: f64,
     c1: f64,
-    /// K, K_s·h, I/C.
+    /// K, K_g, I/C.
     k: f64,
     ks_h: f64,
     t: f64,
@@ -310,7 +316,7 @@ impl GyroAccelServoParams {
         let m = network_at(&self.erection_network, s) * (l.h * l.k * l.c1) / (one + s * l.tau_a)
             - l.h * l.d_sra;
         let a = s * (l.h - l.tau * l.c_oa) + m;
-        // S is (K_s/h)·G·L₂/(s(1+Ts)): the loop gain K_s·h carries one h too many.
+        // S = (K_g/h)·G·L₂/(s(1+Ts)): the drive rate per radian of float angle.
         (q, srv / l.h, m, a)
     }
 
@@ -332,7 +338,7 @@ impl GyroAccelServoParams {
         -srv * m * sigma / (q + srv * a)
     }
 
-    /// The gyro (servo) loop `F(j2πf) = K_s h·G·L₂/(s(1 + (I/C)s)(1 + τg s))` (Earth-rate
+    /// The gyro (servo) loop `F(j2πf) = K_g·G·L₂/(s(1 + (I/C)s)(1 + τg s))` (Earth-rate
     /// terms left out).
     pub fn gyro_loop(&self, f_hz: f64) -> Complex<f64> {
         let s = Complex::new(0.0, 2.0 * PI * f_hz);
@@ -482,7 +488,7 @@ impl GyroAccelServoParams {
                 key("erection_gain_per_s"),
                 format!(
                     "{} 1/s puts the transition frequency K/2π = {ft:.4e} Hz at or above the \
-                     gyro loop's bandwidth {fc:.4e} Hz (|K_s h·G·L₂/(s(1+(I/C)s)(1+τg s))| = 1): \
+                     gyro loop's bandwidth {fc:.4e} Hz (|K_g·G·L₂/(s(1+(I/C)s)(1+τg s))| = 1): \
                      the gyro would never hold the platform",
                     self.erection_gain_per_s
                 ),
@@ -890,11 +896,7 @@ mod tests {
                 let stable = LevelingAxis::BOTH
                     .iter()
                     .all(|&a| p.loop_poles(a).unwrap().iter().all(|s| s.re < 0.0));
-                assert_eq!(
-                    stable,
-                    max_re < 0.0,
-                    "K_s h {ks_h}, I/C {t}: max Re {max_re}"
-                );
+                assert_eq!(stable, max_re < 0.0, "K_g {ks_h}, I/C {t}: max Re {max_re}");
                 if stable {
                     seen.0 += 1
                 } else {
