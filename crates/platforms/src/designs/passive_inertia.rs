@@ -1106,6 +1106,7 @@ mod tests {
             .collect();
         f.sort_by(f64::total_cmp);
         // Two coupled sway–rock modes per axis and the vertical mode, all near 0.2 Hz.
+        println!("Heath pendulum modes (Hz): {f:.4?}");
         assert_eq!(f.len(), 5, "{f:?}");
         for x in &f {
             assert!((0.1..0.3).contains(x), "{f:?}");
