@@ -1,10 +1,11 @@
 //! End-to-end tests of the first vertical slice: ground → platform diagram → instrument →
 //! procedure → report, each against an independent reference (the linear analysis of the
 //! same diagram, the note's closed forms, the frequency-domain prediction with its computed
-//! statistical error).
+//! statistical error); and the scenario files' strict errors through the real binary.
 
 mod e2e {
     pub mod active_over_passive;
+    pub mod broken_scenarios;
     pub mod budget;
     pub mod drift_test;
     pub mod gyro_accel_servo;

@@ -8,19 +8,30 @@
 //! Commands:
 //! - `padsim run`: the main job — a platform design on a site with an instrument under test,
 //!   reduced by a test procedure ([`run`]).
+//! - `padsim analyze`: predictions and the noise budget of a scenario ([`analyze`]).
+//! - `padsim plot`: a scenario's figures as PNG or SVG: δ PSD, Bode, noise budget, Allan
+//!   deviation, Table I ([`plot`]).
 //! - `padsim synth`: ground-motion synthesis to CSV ([`synth`]).
 //! - `padsim psd`: PSD estimate of a CSV signal per 1/3-decade band beside a model ([`psd`]).
+//! - `padsim validate`: check scenario files ([`validate`]).
+//! - `padsim dump`: a scenario with every default written out ([`dump`]).
 //! - `padsim list-psds`: the built-in PSD models.
+//! - `padsim list designs|instruments|procedures|sites|psds`: what a scenario can name, from the
+//!   registries.
 
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+pub mod analyze;
 pub mod csv;
+pub mod dump;
 pub mod output;
+pub mod plot;
 pub mod psd;
 pub mod run;
 pub mod synth;
+pub mod validate;
 
 /// padsim: time-domain simulator of inertial-sensor test platforms (Weinstock 1966).
 #[derive(Debug, Parser)]
@@ -37,12 +48,45 @@ pub enum Command {
     /// Run platform designs on a site with a gyro under a drift test, and report the error each
     /// platform adds beside its frequency-domain prediction (the main job).
     Run(run::RunArgs),
+    /// Predict a scenario's metrics and its noise budget (each source's share of each metric, per
+    /// Table I band and in total) without a time-domain run; --simulate adds the one-source runs.
+    Analyze(analyze::AnalyzeArgs),
+    /// Draw a scenario's figure as PNG or SVG (by OUT's extension): delta-psd, bode, budget,
+    /// allan, table-one.
+    Plot(plot::PlotArgs),
     /// Synthesise ground motion (one channel from a PSD model, or the six channels of a site) to CSV.
     Synth(synth::SynthArgs),
     /// Estimate the PSD of a CSV signal per 1/3-decade band, optionally beside a model.
     Psd(psd::PsdArgs),
+    /// Check scenario files (strictly: unknown keys, bad values, the run's numerics) without
+    /// running them; prints `FILE: ok` or the file's one-line error for each.
+    Validate(validate::ValidateArgs),
+    /// Print a scenario as it will run: TOML with every default written out.
+    Dump(dump::DumpArgs),
     /// List the built-in PSD models.
     ListPsds,
+    /// List what a scenario can name: the platform designs, instruments, procedures and sites,
+    /// each with its one-line description (from their registries).
+    List {
+        /// What to list.
+        #[arg(value_enum)]
+        what: ListWhat,
+    },
+}
+
+/// What `padsim list` lists.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum ListWhat {
+    /// Platform designs (`[platform] name = …`).
+    Designs,
+    /// Instruments under test (`[instrument] name = …`).
+    Instruments,
+    /// Test procedures (`[[procedure]] name = …`).
+    Procedures,
+    /// Built-in sites (`[site] name = …`).
+    Sites,
+    /// Built-in PSD models (`[site.channels.*] psd = …`).
+    Psds,
 }
 
 /// Parse the process arguments, run the command, print any error on one line.
@@ -51,7 +95,9 @@ pub fn main() -> ExitCode {
     match dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {}", one_line(&e));
+            if e.downcast_ref::<Reported>().is_none() {
+                eprintln!("error: {}", one_line(&e));
+            }
             ExitCode::FAILURE
         }
     }
@@ -61,8 +107,26 @@ pub fn main() -> ExitCode {
 pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Run(a) => run::run(a),
+        Command::Analyze(a) => analyze::run(a),
+        Command::Plot(a) => plot::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Psd(a) => psd::run(a),
+        Command::Validate(a) => validate::run(a),
+        Command::Dump(a) => dump::run(a),
+        Command::List { what } => {
+            match what {
+                ListWhat::Designs => list_entries(padsim_platforms::Design::ENTRIES),
+                ListWhat::Instruments => list_entries(padsim_testbench::Instrument::ENTRIES),
+                ListWhat::Procedures => list_entries(padsim_testbench::Procedure::ENTRIES),
+                ListWhat::Sites => {
+                    for name in padsim_ground::Site::builtin_names() {
+                        println!("{name}");
+                    }
+                }
+                ListWhat::Psds => list_psds(),
+            }
+            Ok(())
+        }
         Command::ListPsds => {
             list_psds();
             Ok(())
@@ -70,10 +134,37 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
     }
 }
 
+/// A batch command's failure whose every item was already reported on its own line: [`main`]
+/// prints nothing more, only the exit code says so.
+#[derive(Debug)]
+pub struct Reported {
+    /// How many items failed.
+    pub failed: usize,
+    /// How many there were.
+    pub total: usize,
+    /// What an item is (e.g. "scenario").
+    pub what: &'static str,
+}
+
+impl std::fmt::Display for Reported {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} of {} {}s failed", self.failed, self.total, self.what)
+    }
+}
+
+impl std::error::Error for Reported {}
+
 /// An error and its causes on a single line: `outer: cause: root cause`.
 pub fn one_line(e: &anyhow::Error) -> String {
     let s = format!("{e:#}");
     s.replace('\n', " ")
+}
+
+fn list_entries(entries: &[(&str, &str)]) {
+    let w = entries.iter().map(|(n, _)| n.len()).max().unwrap_or(0);
+    for (name, desc) in entries {
+        println!("{name:<w$}  {desc}");
+    }
 }
 
 fn list_psds() {

@@ -24,6 +24,9 @@ pub struct RunArgs {
     /// Override run.duration_s (s), e.g. for a shortened run of a shipped scenario.
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub duration_s: Option<f64>,
+    /// The figures written beside the report.
+    #[command(flatten)]
+    pub plots: crate::plot::RunPlotArgs,
 }
 
 /// What `report.json` holds: the resolved scenario and one report per run (the platform, then
@@ -40,13 +43,13 @@ pub struct ScenarioReport {
     pub runs: Vec<RunReport>,
 }
 
-/// Load the scenario: `file`, or the built-in default.
+/// Load the scenario (strictly, checked before any run: `padsim_scenario::load`): `file`, or the
+/// built-in default.
 pub fn load(file: Option<&Path>) -> Result<RunSpec> {
-    let text = match file {
-        Some(p) => std::fs::read_to_string(p).with_context(|| format!("{}", p.display()))?,
-        None => include_str!("../../../scenarios/default.toml").to_string(),
-    };
-    toml::from_str(&text).map_err(|e| anyhow::anyhow!("{e}"))
+    Ok(match file {
+        Some(p) => padsim_scenario::load(p)?.spec,
+        None => padsim_scenario::default_scenario().spec,
+    })
 }
 
 /// Run `padsim run`: every run of the scenario in parallel (rayon across runs), then the
@@ -113,6 +116,7 @@ pub fn run(a: RunArgs) -> Result<()> {
         let path = dir.join("report.json");
         crate::output::write_atomic(&path, text.as_bytes())?;
         eprintln!("report written to {}", path.display());
+        crate::plot::write_run_plots(&spec, a.file.as_deref(), &dir, &a.plots)?;
     }
     Ok(())
 }
