@@ -4,13 +4,17 @@
 //! statistical error); and the scenario files' strict errors through the real binary.
 
 mod e2e {
+    pub mod active_over_passive;
     pub mod broken_scenarios;
     pub mod budget;
     pub mod drift_test;
+    pub mod gyro_accel_servo;
     pub mod mit_response;
     pub mod paper;
+    pub mod passive_inertia;
     pub mod pins;
     pub mod scenarios;
+    pub mod sine_response;
     pub mod spec_and_determinism;
     pub mod threshold;
     pub mod walker;

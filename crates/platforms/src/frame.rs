@@ -137,6 +137,66 @@ pub fn apparent_tilt(accel_m_s2: [f64; 3], attitude_rad: [f64; 3]) -> [f64; 2] {
     ]
 }
 
+/// One of a platform's two leveling axes, with the ground channels that drive it: the tilt
+/// about north (`X`, attitude component 0) is read together with the acceleration along east,
+/// the tilt about east (`Y`, component 1) with the acceleration along north
+/// ([`apparent_tilt`]: `θx − a_y/g`, `θy + a_x/g`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LevelingAxis {
+    /// Tilt about north (θx).
+    X,
+    /// Tilt about east (θy).
+    Y,
+}
+
+impl LevelingAxis {
+    /// Both axes, `X` first.
+    pub const BOTH: [LevelingAxis; 2] = [LevelingAxis::X, LevelingAxis::Y];
+
+    /// The attitude component (0 for `X`, 1 for `Y`).
+    pub fn index(self) -> usize {
+        match self {
+            LevelingAxis::X => 0,
+            LevelingAxis::Y => 1,
+        }
+    }
+
+    /// `"x"` or `"y"` (for block and parameter names).
+    pub fn name(self) -> &'static str {
+        match self {
+            LevelingAxis::X => "x",
+            LevelingAxis::Y => "y",
+        }
+    }
+
+    /// The ground tilt channel of this axis ([`TILT_X`] or [`TILT_Y`]).
+    pub fn tilt_channel(self) -> usize {
+        match self {
+            LevelingAxis::X => TILT_X,
+            LevelingAxis::Y => TILT_Y,
+        }
+    }
+
+    /// The horizontal acceleration component `c` (0 north, 1 east; also the ground channel)
+    /// that reads as this axis's tilt, and its sign `σ`: the apparent tilt is `θ + σ·a_c/g`
+    /// (`X`: `(ACCEL_Y, −1)`, `Y`: `(ACCEL_X, +1)`), and a level sensor (accelerometer) along
+    /// the horizontal axis `c` reads it as `σ·f_c/g`.
+    pub fn tilt_accel(self) -> (usize, f64) {
+        match self {
+            LevelingAxis::X => (ACCEL_Y, -1.0),
+            LevelingAxis::Y => (ACCEL_X, 1.0),
+        }
+    }
+
+    /// The unit vector along the axis (north for `X`, east for `Y`), local coordinates.
+    pub fn unit(self) -> [f64; 3] {
+        match self {
+            LevelingAxis::X => [1.0, 0.0, 0.0],
+            LevelingAxis::Y => [0.0, 1.0, 0.0],
+        }
+    }
+}
+
 /// The rate sensed about a platform-fixed axis `axis` (unit vector in platform coordinates at
 /// nominal orientation): `(e + θ × e)·Ω + e·ω` (rad/s), first order. `earth_rate` is
 /// [`earth_rate_local`], `rate_rad_s` the platform's angular rate relative to the local frame.
@@ -200,6 +260,24 @@ mod tests {
         // 1 arcsec -> 7.29e-5 deg/hr (NOTES.md: 7.29e-5 with the sidereal rate)
         let per_arcsec = EARTH_RATE_RAD_S * ARCSEC_RAD / DEG_PER_HR_RAD_S;
         assert!((per_arcsec - 7.292e-5).abs() < 1e-8, "{per_arcsec}");
+    }
+
+    #[test]
+    fn leveling_axes_name_the_acceleration_that_reads_as_their_tilt() {
+        // apparent_tilt is θ + σ·a_c/g with (c, σ) = tilt_accel(), and a sensor along the
+        // horizontal c reads it as σ·f_c/g.
+        let g = STANDARD_GRAVITY_M_S2;
+        let th = [2e-6, -3e-6, 0.0];
+        for axis in LevelingAxis::BOTH {
+            let (c, sigma) = axis.tilt_accel();
+            let mut a = [0.0; 3];
+            a[c] = 4e-5;
+            let want = apparent_tilt(a, th)[axis.index()];
+            assert!((th[axis.index()] + sigma * a[c] / g - want).abs() < 1e-20);
+            assert!((sigma * specific_force(a, th)[c] / g - want).abs() < 1e-20);
+            assert_eq!(axis.tilt_channel(), TILT_X + axis.index());
+            assert_eq!(axis.unit()[axis.index()], 1.0);
+        }
     }
 
     #[test]
