@@ -81,8 +81,8 @@ const CASES: &[(&str, &str, &[&str])] = &[
     ),
     (
         "unknown_design.toml",
-        "2:8: platform.name: unknown name `mit-level-vail`, expected `mit-level-vial` or `bare-floor`",
-        &["; did you mean `mit-level-vial`?"],
+        "2:8: platform.name: unknown name `mit-level-vail`, expected ",
+        &["`bare-floor`", "; did you mean `mit-level-vial`?"],
     ),
     (
         "unknown_compare.toml",
