@@ -24,6 +24,9 @@ pub struct RunArgs {
     /// Override run.duration_s (s), e.g. for a shortened run of a shipped scenario.
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub duration_s: Option<f64>,
+    /// The figures written beside the report.
+    #[command(flatten)]
+    pub plots: crate::plot::RunPlotArgs,
 }
 
 /// What `report.json` holds: the resolved scenario and one report per run (the platform, then
@@ -174,6 +177,7 @@ pub fn run(a: RunArgs) -> Result<()> {
         );
         let path = write_report(&dir, &report)?;
         eprintln!("report written to {}", path.display());
+        crate::plot::write_run_plots(&spec, a.file.as_deref(), &dir, &a.plots)?;
     }
     Ok(())
 }

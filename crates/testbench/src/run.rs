@@ -4,7 +4,8 @@
 use std::sync::Arc;
 
 use padsim_dynamics::{
-    Complex, Integrator, NoiseProcess, Observer, SignalView, SimOptions, linearize, poles,
+    Complex, Integrator, NoiseProcess, Observer, SignalView, SimOptions, frequency_response,
+    linearize, poles,
 };
 use padsim_ground::{Channel, GroundSynth, Site};
 use padsim_platforms::{
@@ -140,19 +141,42 @@ fn sum_sources(by: &[Vec<f64>]) -> Vec<f64> {
     t
 }
 
-/// Linearise the spec's diagram (ground and disturbances as exported inputs) and evaluate the
-/// spectrum of every exported [`Signal`] from every source, for the site's models and for the
-/// synthesis `synth` (whose rate and target spectra define what a run sees), on a grid with
-/// `breakpoints` added (the estimators' oscillations).
+/// The spec's diagram linearised as the prediction sees it: its linear model, the error spectrum
+/// of every exported [`Signal`] from every source (the six ground channels in
+/// `padsim_ground::Channel::ALL` order, then each disturbance), and where each source enters.
+#[derive(Clone, Debug)]
+pub struct LinearView {
+    /// The diagram's linear model (all exported inputs and outputs).
+    pub model: padsim_dynamics::LinearModel,
+    /// The error spectrum of the exported signals (rows in [`LinearView::signals`] order, one
+    /// column per source).
+    pub spectrum: ErrorSpectrum,
+    /// Per source, its input columns in [`LinearView::model`] (an angular ground channel also
+    /// has a rate column: the transfer of the channel is `H_value + s·H_rate`).
+    pub columns: Vec<ChannelInputs>,
+    /// The sources, ground channels first.
+    pub sources: Vec<Source>,
+    /// The exported signals, each with its output row in [`LinearView::model`].
+    pub signals: Vec<(Signal, usize)>,
+    /// The disturbances' noise processes (sources after the ground channels, in order).
+    pub processes: Vec<Arc<dyn NoiseProcess>>,
+}
+
+impl LinearView {
+    /// The transfer `T(j2πf)` from source `source` (SI) to `signal` (SI), as the prediction
+    /// weights it; `None` if the diagram does not export `signal`.
+    pub fn transfer(&self, signal: Signal, source: usize, f_hz: f64) -> Option<Complex<f64>> {
+        let o = self.signals.iter().position(|(s, _)| *s == signal)?;
+        Some(self.spectrum.transfer(o, source, f_hz))
+    }
+}
+
+/// Linearise the spec's diagram with its ground and disturbances as exported inputs
+/// ([`LinearView`]), the site's models as the ground channels' spectra.
 ///
 /// # Errors
 /// Bad parameters; linearisation failures.
-pub fn predict(
-    spec: &RunSpec,
-    site: &Site,
-    synth: &GroundSynth,
-    breakpoints: &[f64],
-) -> Result<DesignPrediction, TestbenchError> {
+pub fn linear_view(spec: &RunSpec, site: &Site) -> Result<LinearView, TestbenchError> {
     let pd = build_diagram(spec, GroundEntry::Exported)?;
     let lm = linearize(&pd.diagram, &pd.operating_point())?;
     let diagram = &pd.diagram;
@@ -211,18 +235,49 @@ pub fn predict(
         });
     }
     let mut outputs = Vec::new();
-    let mut present = Vec::new();
+    let mut signals = Vec::new();
     for s in Signal::ALL {
         let (name, el) = s.output();
         if let Some(off) = offset_of(&out_names, |x| diagram.output_size(x), name) {
             outputs.push((s.name().to_string(), off + el));
-            present.push(s);
+            signals.push((s, off + el));
         }
     }
-    let es = ErrorSpectrum::new(&lm, channels, &outputs);
+    let columns = channels.iter().map(|(c, _)| *c).collect();
+    let spectrum = ErrorSpectrum::new(&lm, channels, &outputs);
+    Ok(LinearView {
+        model: lm,
+        spectrum,
+        columns,
+        sources,
+        signals,
+        processes: pd.disturbances.iter().map(|d| d.process.clone()).collect(),
+    })
+}
+
+/// Linearise the spec's diagram (ground and disturbances as exported inputs) and evaluate the
+/// spectrum of every exported [`Signal`] from every source, for the site's models and for the
+/// synthesis `synth` (whose rate and target spectra define what a run sees), on a grid with
+/// `breakpoints` added (the estimators' oscillations).
+///
+/// # Errors
+/// Bad parameters; linearisation failures.
+pub fn predict(
+    spec: &RunSpec,
+    site: &Site,
+    synth: &GroundSynth,
+    breakpoints: &[f64],
+) -> Result<DesignPrediction, TestbenchError> {
+    let LinearView {
+        spectrum: es,
+        sources,
+        signals,
+        processes,
+        ..
+    } = linear_view(spec, site)?;
+    let present: Vec<Signal> = signals.iter().map(|(s, _)| *s).collect();
+    let step_s = spec.run.step_s;
     let zoh = es.zoh(step_s);
-    let processes: Vec<Arc<dyn NoiseProcess>> =
-        pd.disturbances.iter().map(|d| d.process.clone()).collect();
     let nyquist_step = 0.5 / step_s;
 
     let fs = synth.rate_hz();
@@ -294,6 +349,57 @@ pub fn predict(
     })
 }
 
+/// The frequency response of `spec`'s diagram (platform + instrument, linearised with its
+/// ground and disturbances as exported inputs) from ground channel `channel` (SI: m/s² or rad)
+/// to `signal` (SI), at each of `f_hz`: `T(j2πf) = H_value + j2πf·H_rate` for an angular
+/// channel, whose rate input carries the derivative of the same signal (as in the prediction).
+///
+/// # Errors
+/// Bad parameters; linearisation failures; a signal the diagram does not export; a negative
+/// or non-finite frequency.
+pub fn ground_response(
+    spec: &RunSpec,
+    signal: Signal,
+    channel: Channel,
+    f_hz: &[f64],
+) -> Result<Vec<Complex<f64>>, TestbenchError> {
+    let pd = build_diagram(spec, GroundEntry::Exported)?;
+    let lm = linearize(&pd.diagram, &pd.operating_point())?;
+    let diagram = &pd.diagram;
+    let in_names = diagram.input_names();
+    let out_names = diagram.output_names();
+    let in_off = |n: &str| {
+        offset_of(&in_names, |x| diagram.input_size(x), n)
+            .ok_or_else(|| bad(&format!("diagram input `{n}`"), "not exported".into()))
+    };
+    let (out_name, el) = signal.output();
+    let row = offset_of(&out_names, |x| diagram.output_size(x), out_name).ok_or_else(|| {
+        bad(
+            &format!("signal `{}`", signal.name()),
+            format!("the diagram exports no `{out_name}`"),
+        )
+    })? + el;
+    let i = channel.index();
+    let (value, rate) = if i < 3 {
+        (in_off(GROUND_ACCEL_INPUT)? + i, None)
+    } else {
+        (
+            in_off(GROUND_ATTITUDE_INPUT)? + i - 3,
+            Some(in_off(GROUND_RATE_INPUT)? + i - 3),
+        )
+    };
+    f_hz.iter()
+        .map(|&f| {
+            let mut t = frequency_response(&lm, value, row, f)?;
+            if let Some(r) = rate {
+                t += Complex::new(0.0, 2.0 * std::f64::consts::PI * f)
+                    * frequency_response(&lm, r, row, f)?;
+            }
+            Ok(t)
+        })
+        .collect()
+}
+
 /// The Table I band table of a weighted full spectrum `psd` (reported unit²/Hz at the nodes).
 pub fn band_table(grid: &SpectralGrid, signal: &str, unit: &str, psd: &[f64]) -> BandTable {
     let mut rows = Vec::new();
@@ -313,6 +419,92 @@ pub fn band_table(grid: &SpectralGrid, signal: &str, unit: &str, psd: &[f64]) ->
         rows,
         total_rms: total.sqrt(),
     }
+}
+
+/// The ground's full spectrum of estimator `e`'s signal through its weight, in the reported
+/// unit²/Hz at the grid nodes (`None` where the estimator has no weight or the diagram does not
+/// export its signal): what [`RunReport::bands`] and the `ground_full_spectrum` predictions
+/// integrate.
+fn ground_full_weighted(pred: &DesignPrediction, e: &dyn Estimator) -> Option<Vec<f64>> {
+    let full = pred.ground_full(e.signal())?;
+    e.weight(0.0)?;
+    let si = e.unit().1;
+    Some(
+        pred.grid
+            .f_hz
+            .iter()
+            .zip(&full)
+            .map(|(&f, &v)| v * e.weight(f).unwrap_or(0.0) / (si * si))
+            .collect(),
+    )
+}
+
+/// One metric's ground share over the site models' whole spectrum, weighted by its estimator
+/// (the reported unit²/Hz at the nodes of the prediction's grid): [`ground_full_spectra`].
+#[derive(Clone, Debug)]
+pub struct FullSpectrum {
+    /// Metric name (as in a run report).
+    pub metric: String,
+    /// Reported unit.
+    pub unit: String,
+    /// The prediction's grid.
+    pub grid: SpectralGrid,
+    /// The weighted spectrum at the grid's nodes (unit²/Hz).
+    pub weighted: Vec<f64>,
+}
+
+impl FullSpectrum {
+    /// `∫_{f1}^{f2}` of the weighted spectrum (unit²): the metric's mean square from that band,
+    /// `f1`, `f2` breakpoints of the grid (the Table I band edges, the ground stream's and the
+    /// step's Nyquist frequencies are).
+    pub fn mean_square(&self, f1_hz: f64, f2_hz: f64) -> f64 {
+        self.grid.integrate(&self.weighted, f1_hz, f2_hz)
+    }
+    /// The metric over the whole grid (the `ground_full_spectrum` prediction of a run).
+    pub fn total_rms(&self) -> f64 {
+        self.grid.integrate_all(&self.weighted).max(0.0).sqrt()
+    }
+    /// The Table I band table (as [`RunReport::bands`]).
+    pub fn bands(&self) -> BandTable {
+        band_table(&self.grid, &self.metric, &self.unit, &self.weighted)
+    }
+}
+
+/// Every metric's ground share over the site models' whole spectrum ([`FullSpectrum`]), from the
+/// frequency domain alone (no time-domain run): the same values as a run's
+/// `…/ground_full_spectrum` predictions and band tables.
+///
+/// # Errors
+/// As [`check_before_run`] and the prediction.
+pub fn ground_full_spectra(spec: &RunSpec) -> Result<Vec<FullSpectrum>, TestbenchError> {
+    let spec = &spec.with_platform(spec.platform.clone());
+    check_before_run(spec)?;
+    let Prepared {
+        estimators, pred, ..
+    } = prepare(spec)?;
+    Ok(estimators
+        .iter()
+        .filter_map(|e| {
+            ground_full_weighted(&pred, e.as_ref()).map(|weighted| FullSpectrum {
+                metric: e.name(),
+                unit: e.unit().0,
+                grid: pred.grid.clone(),
+                weighted,
+            })
+        })
+        .collect())
+}
+
+/// The Table I band tables of `spec`'s platform's metrics from the frequency domain alone: the
+/// [`RunReport::bands`] a run of it reports, without the time-domain run.
+///
+/// # Errors
+/// As [`ground_full_spectra`].
+pub fn predicted_bands(spec: &RunSpec) -> Result<Vec<BandTable>, TestbenchError> {
+    Ok(ground_full_spectra(spec)?
+        .iter()
+        .map(FullSpectrum::bands)
+        .collect())
 }
 
 /// Whether the spec's diagram is linear in the sense the prediction needs: the design's and the
@@ -499,6 +691,68 @@ impl Observer for EstimatorObserver {
     }
 }
 
+/// Sees chosen [`Signal`]s of a run after every measured step (the warm-up's steps are not
+/// shown), read-only: a hook for recorders beside the procedures' estimators (a PSD estimate of
+/// δ for a plot, say), given to [`run_observed`].
+pub trait SignalObserver {
+    /// The signals wanted, in the order [`SignalObserver::observe`] receives them; each must be
+    /// exported by the run's diagram ([`Signal::IndicatedError`] and [`Signal::DeltaX`]/
+    /// [`Signal::DeltaY`] always are).
+    fn signals(&self) -> Vec<Signal>;
+    /// The values (SI) of the signals at time `t_s`, the end of a measured step.
+    fn observe(&mut self, t_s: f64, values: &[f64]);
+}
+
+/// No extra signals.
+struct NoSignals;
+
+impl SignalObserver for NoSignals {
+    fn signals(&self) -> Vec<Signal> {
+        Vec::new()
+    }
+    fn observe(&mut self, _t_s: f64, _values: &[f64]) {}
+}
+
+/// [`EstimatorObserver`] plus a [`SignalObserver`] fed after the warm-up.
+struct TappedObserver<'a> {
+    inner: EstimatorObserver,
+    extra: &'a mut dyn SignalObserver,
+    /// (exported output index, element) of each of `extra`'s signals.
+    taps: Vec<(usize, usize)>,
+    values: Vec<f64>,
+    warmup_steps: u64,
+}
+
+impl Observer for TappedObserver<'_> {
+    #[inline]
+    fn observe(&mut self, t_s: f64, step: u64, outputs: &SignalView) {
+        self.inner.observe(t_s, step, outputs);
+        if step > self.warmup_steps {
+            for (v, (idx, el)) in self.values.iter_mut().zip(&self.taps) {
+                *v = outputs.output(*idx)[*el];
+            }
+            self.extra.observe(t_s, &self.values);
+        }
+    }
+}
+
+/// The steps of a run in chunks of [`PROGRESS_INTERVAL_STEPS`], `progress` called after each.
+fn drive(
+    sim: &mut padsim_dynamics::Simulator,
+    n_total: u64,
+    obs: &mut impl Observer,
+    progress: &(dyn Fn(u64, u64) + Sync),
+) -> Result<(), TestbenchError> {
+    let mut done = 0u64;
+    while done < n_total {
+        let chunk = PROGRESS_INTERVAL_STEPS.min(n_total - done);
+        sim.run_steps(chunk, obs)?;
+        done += chunk;
+        progress(done, n_total);
+    }
+    Ok(())
+}
+
 /// [`run`], calling `progress(steps_done, steps_total)` every [`PROGRESS_INTERVAL_STEPS`] steps
 /// and at the end (for progress bars). The callback only observes: the report is bit-identical
 /// to [`run`]'s, since running the steps in chunks is the same as running them at once.
@@ -508,6 +762,19 @@ impl Observer for EstimatorObserver {
 pub fn run_with_progress(
     spec: &RunSpec,
     progress: &(dyn Fn(u64, u64) + Sync),
+) -> Result<RunReport, TestbenchError> {
+    run_observed(spec, progress, &mut NoSignals)
+}
+
+/// [`run_with_progress`], also feeding `extra` the signals it asks for after every measured
+/// step. `extra` only observes: the report is bit-identical to [`run`]'s.
+///
+/// # Errors
+/// As [`run`]; a signal of `extra` that the diagram does not export.
+pub fn run_observed(
+    spec: &RunSpec,
+    progress: &(dyn Fn(u64, u64) + Sync),
+    extra: &mut dyn SignalObserver,
 ) -> Result<RunReport, TestbenchError> {
     let spec = &spec.with_platform(spec.platform.clone());
     check_before_run(spec)?;
@@ -542,13 +809,30 @@ pub fn run_with_progress(
     };
     let mut sim = platform.simulator(opts)?;
     sim.attach_stream(GROUND_BLOCK, Box::new(GroundStream::from_synth(synth)))?;
+    let mut extra_taps = Vec::new();
+    for sg in extra.signals() {
+        let (name, el) = sg.output();
+        let idx = diagram.output_index(name).ok_or_else(|| {
+            bad(
+                &format!("observed signal `{}`", sg.name()),
+                format!("the diagram exports no `{name}`"),
+            )
+        })?;
+        extra_taps.push((idx, el));
+    }
     let mut obs = EstimatorObserver { taps, estimators };
-    let mut done = 0u64;
-    while done < n_total {
-        let chunk = PROGRESS_INTERVAL_STEPS.min(n_total - done);
-        sim.run_steps(chunk, &mut obs)?;
-        done += chunk;
-        progress(done, n_total);
+    if extra_taps.is_empty() {
+        drive(&mut sim, n_total, &mut obs, progress)?;
+    } else {
+        let mut tapped = TappedObserver {
+            inner: obs,
+            extra,
+            values: vec![0.0; extra_taps.len()],
+            taps: extra_taps,
+            warmup_steps: n_warm,
+        };
+        drive(&mut sim, n_total, &mut tapped, progress)?;
+        obs = tapped.inner;
     }
     let measured_s = geometry.measured_s();
 
@@ -586,13 +870,7 @@ pub fn run_with_progress(
             std_error,
             predicted,
         });
-        if let (Some(full), Some(_)) = (pred.ground_full(e.signal()), e.weight(0.0)) {
-            let weighted: Vec<f64> = grid
-                .f_hz
-                .iter()
-                .zip(&full)
-                .map(|(&f, &v)| v * e.weight(f).unwrap_or(0.0) / (si * si))
-                .collect();
+        if let Some(weighted) = ground_full_weighted(&pred, e.as_ref()) {
             predictions.push(Prediction {
                 name: format!("{name}/ground_full_spectrum"),
                 unit: unit.clone(),
