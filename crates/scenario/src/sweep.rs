@@ -235,7 +235,7 @@ pub fn expand_text(text: &str, origin: &Path) -> Result<Expansion, ScenarioError
         ));
     }
 
-    // The scenario without its sweep: an error it makes on its own is shown where it is written.
+    // A document loaded as a scenario file of its own (every check), its error unplaced.
     let load = |d: &Doc| -> Result<RunSpec, Located> {
         let generated = toml::to_string(d).map_err(|e| Located {
             file: file.clone(),
@@ -256,11 +256,8 @@ pub fn expand_text(text: &str, origin: &Path) -> Result<Expansion, ScenarioError
             }),
         }
     };
-    let base = load(&doc);
-    let base_error = base
-        .as_ref()
-        .err()
-        .map(|l| (l.key.clone(), l.message.clone()));
+    // The scenario without its sweep: an error it makes on its own is shown where it is written.
+    let base_error = load(&doc).err().map(|l| (l.key, l.message));
 
     let mut runs = Vec::new();
     for point in 0..total_points as usize {
