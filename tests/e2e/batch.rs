@@ -578,11 +578,14 @@ fn student_t_quantiles_match_the_tables() {
 fn mit_gain_sweep_means_over_seeds_agree_with_their_predictions() {
     let dir = scratch("mit-gain");
     let out = dir.join("out");
-    // Shortened to 15 minutes (5 of them measured) per run: 40 runs.
+    // Shortened to 20 minutes (10 of them measured) per run: 40 runs. (Shorter runs bring
+    // out the rms estimator's own bias: the mean of a run's rms over seeds sits below the
+    // square root of the expected mean square, the prediction, by about ε²/2 of it, ε the runs'
+    // relative standard error.)
     let o = batch(
         &[&root().join("scenarios/sweep-mit-gain.toml")],
         &out,
-        &["--duration-s", "900", "--quiet", "-j", "2"],
+        &["--duration-s", "1200", "--quiet", "-j", "2"],
     );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let s = summary(&out);
