@@ -7,7 +7,7 @@ use padsim_platforms::frame::{
 };
 use padsim_platforms::{Design, NortronicsBlendParams};
 
-use super::sine_response::{Linear, SineRun};
+use super::sine_run::{Linear, SineRun};
 
 /// At the equator the linearisation's operating point is an equilibrium (no Earth rate along
 /// the control gyros' output axes, which point down), so a run started in the steady state of

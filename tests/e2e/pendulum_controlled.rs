@@ -7,7 +7,7 @@ use padsim_platforms::frame::{
 };
 use padsim_platforms::{Design, PendulumControlledParams};
 
-use super::sine_response::{Linear, SineRun};
+use super::sine_run::{Linear, SineRun};
 
 #[test]
 fn simulated_responses_equal_linear_analysis_and_closed_form() {

@@ -527,7 +527,7 @@ impl Block for LevelingServo {
 
 /// Resolves a platform's motion in a gyro's case axes: shared by the gyro under test
 /// (`padsim_testbench::instrument::GyroUnderTest`) and the control gyros of the designs that
-/// carry one (`nortronics-blend`).
+/// carry one (`nortronics-blend`, `gyro-accel-servo`).
 ///
 /// - Inputs: `attitude` (3, rad), `rate` (3, rad/s), `specific_force` (3, m/s², platform frame),
 ///   `earth_rate_nominal` (3, rad/s) — the Earth rate in case axes at the nominal orientation
@@ -643,7 +643,7 @@ mod tests {
         // exactly (Rotation3 of the attitude vector).
         for lat_deg in [0.0, 42.4, 90.0] {
             let lat = f64::to_radians(lat_deg);
-            // IA east, OA down, SRA south (the default gyro under test).
+            // IA east, OA down, SRA south (the gyro under test's default mount).
             let axes = [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [-1.0, 0.0, 0.0]];
             let om = earth_rate_local(lat);
             let ca = CaseAxes::new(axes, om);

@@ -60,8 +60,8 @@ pub use blocks::{
     CaseAxes, GroundInputs, GroundSource, LevelingDrive, LevelingServo, SpecificForce,
 };
 pub use designs::{
-    BareFloorParams, Design, LeadLagParams, MitLevelVialParams, NortronicsBlendParams,
-    PendulumControlledParams,
+    ActiveOverPassiveParams, BareFloorParams, Design, GyroAccelServoParams, LeadLagParams,
+    MitLevelVialParams, NortronicsBlendParams, PassiveInertiaParams, PendulumControlledParams,
 };
 pub use ground::GroundStream;
 pub use stage::{

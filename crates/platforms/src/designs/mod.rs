@@ -4,17 +4,23 @@
 //! ground, linearity); adding one is a new file here plus one row in the `registry!` below —
 //! serde, the name list, `--help` text and validation all come from that row.
 
+pub mod active_over_passive;
 pub mod bare_floor;
+pub mod gyro_accel_servo;
 pub mod mit_level_vial;
 pub mod nortronics_blend;
+pub mod passive_inertia;
 pub mod pendulum_controlled;
 
 use crate::PlatformError;
 use crate::stage::{DesignDef, GroundEntry, PlatformBuild};
 
+pub use active_over_passive::ActiveOverPassiveParams;
 pub use bare_floor::BareFloorParams;
+pub use gyro_accel_servo::GyroAccelServoParams;
 pub use mit_level_vial::{LeadLagParams, MitLevelVialParams};
 pub use nortronics_blend::NortronicsBlendParams;
+pub use passive_inertia::PassiveInertiaParams;
 pub use pendulum_controlled::PendulumControlledParams;
 
 crate::registry! {
@@ -26,6 +32,9 @@ crate::registry! {
         "bare-floor" => BareFloor(BareFloorParams), "the instrument bolted to the ground (no platform)";
         "nortronics-blend" => NortronicsBlend(NortronicsBlendParams), "gyro above a 0.0015-Hz transition, accelerometer below it with an integrating loop for the gyro's drift, lead-compensated gyro loop, on each leveling axis (the note's Figures 10–11)";
         "pendulum-controlled" => PendulumControlled(PendulumControlledParams), "a damped pendulum hanging from the platform → torque motor → platform on each leveling axis, no compensation (the note's Figure 13)";
+        "passive-inertia" => PassiveInertia(PassiveInertiaParams), "a mass and moment of inertia on springs: tilt and translation filtered, pendulum coupling (the note's Figures 2, 30; the Heath pendulum)";
+        "gyro-accel-servo" => GyroAccelServo(GyroAccelServoParams), "accelerometer at low frequency, gyro above, the floor above the servo's cutoff, on the MIT drive (the note's Figure 29)";
+        "active-over-passive" => ActiveOverPassive(ActiveOverPassiveParams), "the Figure 29 servo on a passive inertia stage (the note's Figure 31)";
     }
 }
 
