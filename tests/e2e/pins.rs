@@ -271,7 +271,13 @@ fn every_design_transfer_matches_its_closed_form() {
     // and δ/(a/g) closed forms live in their own files (`delta_over_theta`,
     // `delta_over_accel_g`, pinned against the linearised diagram by their unit tests). A new
     // design must be in one list or the other.
-    const DELTA_ONLY: [&str; 3] = ["passive-inertia", "gyro-accel-servo", "active-over-passive"];
+    const DELTA_ONLY: [&str; 5] = [
+        "nortronics-blend",
+        "pendulum-controlled",
+        "passive-inertia",
+        "gyro-accel-servo",
+        "active-over-passive",
+    ];
     let unpinned: Vec<&str> = missing
         .iter()
         .map(|m| m.as_ref())
