@@ -6,6 +6,7 @@
 
 mod e2e {
     pub mod active_over_passive;
+    pub mod all_designs;
     pub mod batch;
     pub mod broken_scenarios;
     pub mod budget;

@@ -48,7 +48,7 @@ fn scratch(name: &str) -> PathBuf {
 /// whose middle run passes every check but overflows the open-loop gyro's float angle at
 /// t ≈ 73 s (a non-finite state: a failure at run time).
 fn write_scenarios(dir: &Path) {
-    let common = "[run]\nduration_s = 250.0\nwarmup_s = 100.0\n";
+    let common = "[run]\nduration_s = 330.0\nwarmup_s = 200.0\n";
     std::fs::write(
         dir.join("gain.toml"),
         format!(
@@ -220,7 +220,7 @@ fn a_killed_batch_resumes_without_redoing_finished_runs() {
     // Six equal runs of about half a second each, one at a time.
     std::fs::write(
         dir.join("seeds.toml"),
-        "[run]\nduration_s = 3000.0\nwarmup_s = 100.0\n[platform]\nname = \"mit-level-vial\"\n\
+        "[run]\nduration_s = 3000.0\nwarmup_s = 120.0\n[platform]\nname = \"mit-level-vial\"\n\
          [[procedure]]\nname = \"platform-error\"\n[sweep]\nseeds = 6\n",
     )
     .unwrap();

@@ -118,8 +118,8 @@ fn six_hours_prediction(design: &str) -> RunReport {
         )],
         ..Default::default()
     };
-    spec.run.duration_s = 200.0;
-    spec.run.warmup_s = 50.0;
+    spec.run.duration_s = 250.0;
+    spec.run.warmup_s = 120.0;
     run(&spec).unwrap()
 }
 

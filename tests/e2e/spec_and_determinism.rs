@@ -1,15 +1,16 @@
 //! The library entry point: strict specs, errors naming the key, bit-identical reruns.
 
 use padsim_platforms::Design;
-use padsim_testbench::{RunSpec, run};
+use padsim_testbench::{RunSpec, required_warmup_s, run};
 
 fn short(design: &str) -> RunSpec {
     let mut spec = RunSpec {
         platform: Design::named(design).unwrap(),
         ..Default::default()
     };
-    spec.run.duration_s = 1500.0;
-    spec.run.warmup_s = 300.0;
+    // The warm-up each design needs (nortronics-blend's slowest mode: 300 s), at least 300 s.
+    spec.run.warmup_s = required_warmup_s(&spec).unwrap().max(300.0);
+    spec.run.duration_s = spec.run.warmup_s + 1200.0;
     spec
 }
 

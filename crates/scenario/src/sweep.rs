@@ -798,7 +798,7 @@ fn value_labels(values: &[Doc]) -> Vec<String> {
 mod tests {
     use super::*;
 
-    const BASE: &str = "[run]\nduration_s = 700.0\nwarmup_s = 100.0\n\
+    const BASE: &str = "[run]\nduration_s = 2200.0\nwarmup_s = 1500.0\n\
                         [platform]\nname = \"mit-level-vial\"\n[[procedure]]\nname = \"gyro-drift-filter\"\n\
                         params = { time_constants_s = [10.0] }\n";
 
@@ -810,22 +810,22 @@ mod tests {
     fn a_grid_a_zip_and_seeds_expand_in_order_with_readable_ids() {
         let e = expand_str(
             "[sweep]\nseeds = 2\n\"platform.params.loop_gain_per_s\" = [0.02, 0.04]\n\
-             [sweep.zip]\n\"run.warmup_s\" = [100.0, 200.0]\n\"platform.params.vial.time_constant_s\" = [10.0, 5.0]\n",
+             [sweep.zip]\n\"run.warmup_s\" = [1500.0, 1600.0]\n\"platform.params.vial.time_constant_s\" = [10.0, 5.0]\n",
         )
         .unwrap();
         let ids: Vec<&str> = e.runs.iter().map(|r| r.id.as_str()).collect();
         assert_eq!(ids.len(), 8);
         assert_eq!(
             ids[0],
-            "sw/loop_gain_per_s=0.02/warmup_s=100/time_constant_s=10/seed=0"
+            "sw/loop_gain_per_s=0.02/warmup_s=1500/time_constant_s=10/seed=0"
         );
         assert_eq!(
             ids[7],
-            "sw/loop_gain_per_s=0.04/warmup_s=200/time_constant_s=5/seed=1"
+            "sw/loop_gain_per_s=0.04/warmup_s=1600/time_constant_s=5/seed=1"
         );
         assert_eq!(e.keys.len(), 3);
         let r = &e.runs[3];
-        assert_eq!(r.spec.run.warmup_s, 200.0);
+        assert_eq!(r.spec.run.warmup_s, 1600.0);
         assert_eq!(r.point, 1);
         assert_eq!(r.replica, Some(1));
         // Replica k has the same seed at every point.

@@ -87,6 +87,13 @@ fn base_documents() -> &'static [Table] {
             // fine enough for a fast instrument (the accelerometer's 1-ms lag).
             for step_s in [spec.run.step_s, 5e-4] {
                 spec.run.step_s = step_s;
+                // The warm-up the design's slowest mode needs (procedures' own settling
+                // times are checked below, one procedure at a time).
+                spec.procedure.clear();
+                spec.run.warmup_s = spec
+                    .run
+                    .warmup_s
+                    .max(padsim_testbench::required_warmup_s(&spec).unwrap());
                 spec.run.ground_rate_hz = spec.run.ground_rate_hz.max(1.0 / step_s / 5.0);
                 spec.procedure = Procedure::NAMES
                     .iter()

@@ -69,9 +69,9 @@ pub use procedure::{Estimator, Procedure, ProcedureDef, RunGeometry, Signal};
 pub use report::{BandRow, BandTable, Metric, Prediction, RunMetadata, RunReport};
 pub use run::{
     DesignPrediction, FullSpectrum, LinearView, PROGRESS_INTERVAL_STEPS, Prepared, SignalObserver,
-    Source, band_table, build_diagram, check_before_run, ground_full_spectra, ground_response,
-    is_linear, linear_view, predict, predicted_bands, prepare, run, run_observed,
-    run_with_progress,
+    Source, WARMUP_TIME_CONSTANTS, band_table, build_diagram, check_before_run,
+    ground_full_spectra, ground_response, is_linear, linear_view, predict, predicted_bands,
+    prepare, required_warmup_s, run, run_observed, run_with_progress,
 };
 pub use spec::{
     ChannelOverride, ChannelOverrides, IntegratorName, LogSpec, RunSettings, RunSpec, SiteSpec,

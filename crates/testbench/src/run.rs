@@ -531,7 +531,8 @@ fn pole_error(method: Integrator, z: Complex<f64>) -> f64 {
 
 /// The checks a run needs beyond [`RunSpec::validate`], on the diagram itself: the step must be
 /// stable for every mode and accurate for the fastest (`run.max_pole_error`, with the largest
-/// accurate step in the message), and every procedure must suit the step.
+/// accurate step in the message), the warm-up must last [`WARMUP_TIME_CONSTANTS`] time
+/// constants of the diagram's slowest mode, and every procedure must suit the step.
 ///
 /// # Errors
 /// The first failed check, naming its key.
@@ -605,7 +606,67 @@ fn check_one(spec: &RunSpec) -> Result<(), TestbenchError> {
             ),
         ));
     }
+    if let Some(slowest) = slowest_mode(&modes) {
+        let tau_s = -1.0 / slowest.re;
+        let need_s = WARMUP_TIME_CONSTANTS * tau_s;
+        // The eigenvalues' rounding depends on the diagram's other blocks (a procedure's
+        // exported signals): what `required_warmup_s` gave passes.
+        if s.warmup_s < need_s * (1.0 - 1e-9) {
+            return Err(bad(
+                "run.warmup_s",
+                format!(
+                    "{} s is shorter than {WARMUP_TIME_CONSTANTS} time constants of the slowest \
+                     mode of design `{}` with its instrument ({:.4e} Hz, damping {:.2}, time \
+                     constant {tau_s:.4} s): the statistics would measure the start-up \
+                     transient; set at least {need_s:.0} s",
+                    s.warmup_s,
+                    spec.platform.name(),
+                    slowest.norm() / (2.0 * std::f64::consts::PI),
+                    -slowest.re / slowest.norm(),
+                ),
+            ));
+        }
+    }
     Ok(())
+}
+
+/// Time constants of the diagram's slowest mode a run's warm-up must last
+/// ([`check_before_run`]).
+pub const WARMUP_TIME_CONSTANTS: f64 = 5.0;
+
+/// The slowest decaying mode (smallest `−Re λ > 0`; modes at the origin, `|λ| ≤ 1e-12`, are
+/// not transients). The run starts at rest, not in the stationary state: the warm-up must
+/// outlast this mode of the diagram (design, sensors and instrument), or the statistics
+/// measure the start-up transient (a mode decays by e⁻⁵ in five time constants, its share of a
+/// mean square by e⁻¹⁰).
+fn slowest_mode(modes: &[Complex<f64>]) -> Option<Complex<f64>> {
+    modes
+        .iter()
+        .copied()
+        .filter(|l| l.norm() > 1e-12 && l.re < 0.0)
+        .min_by(|a, b| (-a.re).total_cmp(&-b.re))
+}
+
+/// The shortest warm-up [`check_before_run`] accepts for `spec` (s): [`WARMUP_TIME_CONSTANTS`]
+/// time constants of the slowest mode of each run's diagram (the spec's platform and its
+/// `[[compare]]` designs, with the instrument), and every procedure's settling time.
+///
+/// # Errors
+/// Bad parameters, a diagram that cannot be built or linearised.
+pub fn required_warmup_s(spec: &RunSpec) -> Result<f64, TestbenchError> {
+    let mut need = spec
+        .procedure
+        .iter()
+        .map(|p| p.def().settling_time_s())
+        .fold(0.0, f64::max);
+    for r in spec.runs() {
+        let pd = build_diagram(&r, GroundEntry::Exported)?;
+        let lm = linearize(&pd.diagram, &pd.operating_point())?;
+        if let Some(l) = slowest_mode(&poles(&lm)?) {
+            need = need.max(WARMUP_TIME_CONSTANTS * -1.0 / l.re);
+        }
+    }
+    Ok(need)
 }
 
 /// Run `spec`'s platform (its `[[compare]]` designs are other runs: [`RunSpec::runs`]): the

@@ -44,9 +44,10 @@ impl IntegratorName {
 pub struct RunSettings {
     /// Simulated time, warm-up included (s), > `warmup_s`. Default 86 400 s (one day).
     pub duration_s: f64,
-    /// Warm-up discarded before the statistics start (s), ≥ 0 and at least 5 time constants of
-    /// the slowest procedure filter. Default 600 s (the slowest mode of `mit-level-vial` decays in
-    /// ~24 s; the gyro and a 10-s filter in ~50 s).
+    /// Warm-up discarded before the statistics start (s), ≥ 0, at least 5 time constants of
+    /// the slowest procedure filter and of the diagram's slowest mode (`check_before_run`).
+    /// Default 600 s (the slowest mode of `mit-level-vial` has a time constant of 24 s, of
+    /// `nortronics-blend` 300 s: give that one 1500 s).
     pub warmup_s: f64,
     /// Integrator step (s), > 0 and ≤ the ground stream's interval. Default 0.01 s.
     pub step_s: f64,

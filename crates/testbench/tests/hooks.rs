@@ -14,8 +14,8 @@ fn short(design: &str) -> RunSpec {
         platform: Design::named(design).unwrap(),
         ..Default::default()
     };
-    spec.run.duration_s = 400.0;
-    spec.run.warmup_s = 100.0;
+    spec.run.duration_s = 500.0;
+    spec.run.warmup_s = 200.0;
     spec.run.ground_rate_hz = 50.0;
     spec.run.step_s = 0.01;
     spec
@@ -48,7 +48,7 @@ fn an_observed_run_reports_what_a_plain_run_reports_and_shows_every_measured_ste
     let observed = run_observed(&spec, &|_, _| {}, &mut count).unwrap();
     assert_eq!(plain, observed);
     assert_eq!(count.steps, 30_000);
-    assert!((count.first_t_s.unwrap() - 100.01).abs() < 1e-9);
+    assert!((count.first_t_s.unwrap() - 200.01).abs() < 1e-9);
     assert_eq!(count.last.len(), 2);
     assert!(count.last.iter().all(|v| v.is_finite() && *v != 0.0));
 }
