@@ -663,7 +663,7 @@ pub fn required_warmup_s(spec: &RunSpec) -> Result<f64, TestbenchError> {
         let pd = build_diagram(&r, GroundEntry::Exported)?;
         let lm = linearize(&pd.diagram, &pd.operating_point())?;
         if let Some(l) = slowest_mode(&poles(&lm)?) {
-            need = need.max(WARMUP_TIME_CONSTANTS * -1.0 / l.re);
+            need = need.max(-WARMUP_TIME_CONSTANTS / l.re);
         }
     }
     Ok(need)
