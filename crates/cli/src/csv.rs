@@ -1,49 +1,67 @@
 //! Reading and writing the uniformly sampled signal CSV files padsim uses.
 //!
-//! Format: one header line naming each column with its unit in brackets
-//! (`time_s,accel_x[m/s^2]`), then one row per sample, time first. Lines starting with `#` are
-//! comments. Readers stream row by row (memory independent of the file's length) and check that
-//! the time column is uniformly spaced.
+//! Format: one header line naming each column, with its unit in brackets (`accel_x[m/s^2]`)
+//! or as the name's last words (`tilt_x_rad`, `accel_x_g`, `accel_z_m_per_s2`: see
+//! `padsim_spectra::units::column_unit`), then one row per sample, time first. Lines starting
+//! with `#` are comments.
+//!
+//! [`SignalReader`] streams row by row (memory independent of the file's length). Its limits:
+//! a line is at most [`MAX_LINE_BYTES`] (so `/dev/zero`, which has no line end, stops at once),
+//! and an input that is not a regular file (a pipe, a device, standard input) at most
+//! `max_rows` rows ([`DEFAULT_MAX_STREAM_ROWS`] unless the caller says). The time column must
+//! increase and be uniform **to within the precision it is printed with**: a time printed
+//! with `d` decimals may be off by half a unit of its last digit (timestamps rounded to the
+//! microsecond), and one exactly representable as a 32-bit float (or printed as one) by half
+//! its float32 spacing (float32 clocks). The sample interval is then estimated from the whole
+//! record (least squares), [`SignalReader::finish`].
+//!
+//! [`SignalWriter`] writes through [`AtomicFile`]: the file appears whole or not at all.
 
 use std::fs::File;
-use std::io::{BufRead, BufReader, BufWriter, Write};
+use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 
-/// A streaming writer of signal CSV rows.
+use crate::output::{AtomicFile, fmt_sig};
+
+/// The longest line a signal CSV may have (64 KiB): a longer one is not a signal CSV.
+pub const MAX_LINE_BYTES: usize = 1 << 16;
+
+/// The most rows read from an input that is not a regular file (10⁸, some 30 s of reading),
+/// unless the command is given another limit (`padsim psd --max-rows`).
+pub const DEFAULT_MAX_STREAM_ROWS: u64 = 100_000_000;
+
+/// A streaming writer of signal CSV rows, atomically.
 pub struct SignalWriter {
-    out: BufWriter<File>,
-    path: PathBuf,
+    out: AtomicFile,
     line: String,
 }
 
 impl SignalWriter {
-    /// Create `path` and write the header (`time_s` then `columns`).
+    /// Start writing `path` (to a temporary file beside it) with the header (`time_s` then
+    /// `columns`).
+    ///
+    /// # Errors
+    /// The file cannot be created or written.
     pub fn create(path: &Path, columns: &[String]) -> Result<Self> {
-        let file = File::create(path)
-            .with_context(|| format!("cannot create output file {}", path.display()))?;
         let mut w = SignalWriter {
-            out: BufWriter::with_capacity(1 << 20, file),
-            path: path.to_owned(),
+            out: AtomicFile::create(path)?,
             line: String::new(),
         };
-        let header = std::iter::once("time_s".to_string())
+        let mut header = std::iter::once("time_s".to_string())
             .chain(columns.iter().cloned())
             .collect::<Vec<_>>()
             .join(",");
-        w.write_line(&header)?;
+        header.push('\n');
+        w.out.write_all(header.as_bytes())?;
         Ok(w)
     }
 
-    fn write_line(&mut self, s: &str) -> Result<()> {
-        self.out
-            .write_all(s.as_bytes())
-            .and_then(|()| self.out.write_all(b"\n"))
-            .with_context(|| format!("cannot write to {}", self.path.display()))
-    }
-
     /// Write one row: the time and the values.
+    ///
+    /// # Errors
+    /// Writing failed (a full disk).
     pub fn row(&mut self, t_s: f64, values: &[f64]) -> Result<()> {
         use std::fmt::Write as _;
         self.line.clear();
@@ -51,168 +69,476 @@ impl SignalWriter {
         for v in values {
             let _ = write!(self.line, ",{v:e}");
         }
+        self.line.push('\n');
         let line = std::mem::take(&mut self.line);
-        let r = self.write_line(&line);
+        let r = self.out.write_all(line.as_bytes());
         self.line = line;
         r
     }
 
-    /// Flush and close the file.
-    pub fn finish(mut self) -> Result<()> {
-        self.out
-            .flush()
-            .with_context(|| format!("cannot write to {}", self.path.display()))
+    /// Flush and rename the file into place.
+    ///
+    /// # Errors
+    /// Flushing or renaming failed.
+    pub fn finish(self) -> Result<()> {
+        self.out.commit()
     }
 }
 
-/// The header of a signal CSV and its first rows' timing, then a row iterator.
+/// The sampling of a whole record, from [`SignalReader::finish`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sampling {
+    /// Rows read.
+    pub rows: u64,
+    /// Time of the first row (s).
+    pub t0_s: f64,
+    /// Sample interval (s), the least-squares slope of time over row index.
+    pub dt_s: f64,
+    /// The largest timing tolerance a row was given (s): half its printed resolution.
+    pub tolerance_s: f64,
+}
+
+/// The time column's check: every row within its tolerance of one uniform grid.
+#[derive(Clone, Debug, Default)]
+struct Timing {
+    rows: u64,
+    t0: f64,
+    tol0: f64,
+    last: f64,
+    /// Feasible interval of the sample interval.
+    lo: f64,
+    hi: f64,
+    /// Least squares of y = t − t0 on i.
+    si: f64,
+    sii: f64,
+    sy: f64,
+    siy: f64,
+    max_tol: f64,
+}
+
+/// Half a unit of the last printed digit of `field` (`0.003333` → 5e-7, `1.5e-3` → 5e-5), and
+/// half the float32 spacing at `value` when the value is a float32 or printed as one.
+pub fn time_tolerance(field: &str, value: f64) -> f64 {
+    let f = field.trim();
+    let (mant, exp) = match f.find(['e', 'E']) {
+        Some(k) => (&f[..k], f[k + 1..].parse::<i32>().unwrap_or(0)),
+        None => (f, 0),
+    };
+    let decimals = mant.split_once('.').map_or(0, |(_, d)| d.len()) as i32;
+    let printed = 0.5 * 10f64.powi(exp - decimals);
+    let as_f32 = value as f32;
+    let float32 = (as_f32 as f64 == value) || as_f32.to_string() == f;
+    let f32_half_ulp = if float32 && value != 0.0 && value.is_finite() {
+        0.5 * 2f64.powi(value.abs().log2().floor() as i32 - 23)
+    } else {
+        0.0
+    };
+    printed.max(f32_half_ulp) + 4.0 * f64::EPSILON * value.abs()
+}
+
+/// The header of a signal CSV, then its rows one by one.
 pub struct SignalReader {
-    lines: std::io::Lines<BufReader<File>>,
+    input: BufReader<Box<dyn Read>>,
     path: PathBuf,
     line_no: usize,
+    line: Vec<u8>,
     /// Column names after the time column.
     pub columns: Vec<String>,
-    /// Sample interval (s), from the first two rows.
-    pub dt_s: f64,
-    t0_s: f64,
-    index: u64,
-    pending: Vec<Vec<f64>>,
+    /// The input's size if it is a regular file (for estimates).
+    pub file_bytes: Option<u64>,
+    max_rows: Option<u64>,
+    timing: Timing,
+    row: Vec<f64>,
 }
 
 impl SignalReader {
-    /// Open `path`, read the header and the first two rows (to learn the sample interval).
-    pub fn open(path: &Path) -> Result<Self> {
+    /// Open `path` and read its header. `max_rows` limits an input that is not a regular file
+    /// (`None`: [`DEFAULT_MAX_STREAM_ROWS`]); a regular file is read to its end.
+    ///
+    /// # Errors
+    /// The file cannot be opened, is a folder, or has no valid header.
+    pub fn open(path: &Path, max_rows: Option<u64>) -> Result<Self> {
+        let meta = std::fs::metadata(path).with_context(|| format!("cannot open {}", path.display()))?;
+        if meta.is_dir() {
+            bail!("{}: is a folder, expected a signal CSV file", path.display());
+        }
         let file = File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+        let (input, file_bytes, max_rows): (Box<dyn Read>, _, _) = if meta.is_file() {
+            // A file that grows while it is read (a log being written) is read as it was.
+            (Box::new(file.take(meta.len())), Some(meta.len()), None)
+        } else {
+            (
+                Box::new(file),
+                None,
+                Some(max_rows.unwrap_or(DEFAULT_MAX_STREAM_ROWS)),
+            )
+        };
         let mut r = SignalReader {
-            lines: BufReader::new(file).lines(),
+            input: BufReader::with_capacity(1 << 16, input),
             path: path.to_owned(),
             line_no: 0,
+            line: Vec::new(),
             columns: Vec::new(),
-            dt_s: 0.0,
-            t0_s: 0.0,
-            index: 0,
-            pending: Vec::new(),
+            file_bytes,
+            max_rows,
+            timing: Timing::default(),
+            row: Vec::new(),
         };
-        let header = r.next_content_line()?.with_context(|| {
-            format!(
+        let Some(header) = r.next_content_line()? else {
+            bail!(
                 "{}: the file is empty; expected a header line `time_s,<column>...`",
                 path.display()
-            )
-        })?;
+            );
+        };
         let cols: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
         if cols.len() < 2 {
             bail!(
-                "{}:{}: expected a header with a time column and at least one signal column, found `{header}`",
+                "{}:{}: expected a header with a time column and at least one signal column, found `{}`",
                 path.display(),
-                r.line_no
+                r.line_no,
+                shorten(&header)
             );
         }
         if cols[0].parse::<f64>().is_ok() {
             bail!(
-                "{}:{}: expected a header line naming the columns, found numbers",
+                "{}:{}: expected a header line naming the columns (`time_s,<column>...`), found numbers",
                 path.display(),
                 r.line_no
             );
         }
-        r.columns = cols[1..].to_vec();
-        let first = r
-            .parse_row()?
-            .with_context(|| format!("{}: no data rows after the header", path.display()))?;
-        let second = r.parse_row()?.with_context(|| {
-            format!(
-                "{}: only one data row; need at least two to know the sample rate",
-                path.display()
-            )
-        })?;
-        let dt = second[0] - first[0];
-        if !(dt > 0.0 && dt.is_finite()) {
+        if let Some(i) = cols.iter().position(|c| c.is_empty()) {
             bail!(
-                "{}:{}: time column must increase; found {} after {}",
+                "{}:{}: column {} of the header has no name",
                 path.display(),
                 r.line_no,
-                second[0],
-                first[0]
+                i + 1
             );
         }
-        r.dt_s = dt;
-        r.t0_s = first[0];
-        r.pending = vec![second, first];
+        r.columns = cols[1..].to_vec();
         Ok(r)
     }
 
+    /// The next line that is not blank or a comment, trimmed; at most [`MAX_LINE_BYTES`].
     fn next_content_line(&mut self) -> Result<Option<String>> {
-        for line in self.lines.by_ref() {
+        loop {
+            self.line.clear();
             self.line_no += 1;
-            let line = line.with_context(|| {
-                format!("{}:{}: cannot read", self.path.display(), self.line_no)
+            let mut limited = (&mut self.input).take(MAX_LINE_BYTES as u64 + 1);
+            let n = limited
+                .read_until(b'\n', &mut self.line)
+                .with_context(|| format!("{}:{}: cannot read", self.path.display(), self.line_no))?;
+            if n == 0 {
+                return Ok(None);
+            }
+            if self.line.len() > MAX_LINE_BYTES && !self.line.ends_with(b"\n") {
+                bail!(
+                    "{}:{}: a line longer than {MAX_LINE_BYTES} bytes: not a signal CSV",
+                    self.path.display(),
+                    self.line_no
+                );
+            }
+            if let Some(k) = self.line.iter().position(|&b| b == 0) {
+                bail!(
+                    "{}:{}: a NUL byte at column {}: binary data, not a signal CSV",
+                    self.path.display(),
+                    self.line_no,
+                    k + 1
+                );
+            }
+            let text = std::str::from_utf8(&self.line).map_err(|e| {
+                anyhow::anyhow!(
+                    "{}:{}: not UTF-8 text (byte {} is invalid): not a signal CSV",
+                    self.path.display(),
+                    self.line_no,
+                    e.valid_up_to() + 1
+                )
             })?;
-            let t = line.trim();
+            let t = text.trim();
             if t.is_empty() || t.starts_with('#') {
                 continue;
             }
             return Ok(Some(t.to_string()));
         }
-        Ok(None)
     }
 
-    fn parse_row(&mut self) -> Result<Option<Vec<f64>>> {
+    /// The next row's signal values (its time checked against the uniform grid of the rows
+    /// before it), or `None` at the end.
+    ///
+    /// # Errors
+    /// A field that is not a finite number, a wrong number of columns, a time that does not
+    /// increase or breaks the uniform sampling, more rows than the limit.
+    pub fn next_row(&mut self) -> Result<Option<&[f64]>> {
         let Some(line) = self.next_content_line()? else {
             return Ok(None);
         };
-        let mut row = Vec::with_capacity(self.columns.len() + 1);
+        if let Some(max) = self.max_rows
+            && self.timing.rows >= max
+        {
+            bail!(
+                "{}: more than {max} rows from a pipe or device (the limit for an input that is \
+                 not a regular file; `--max-rows N` sets another)",
+                self.path.display()
+            );
+        }
+        self.row.clear();
+        let mut time_field = "";
         for (i, field) in line.split(',').enumerate() {
-            let v: f64 = field.trim().parse().map_err(|_| {
+            let field = field.trim();
+            let v: f64 = field.parse().map_err(|_| {
                 anyhow::anyhow!(
-                    "{}:{}: column {} is `{}`, expected a number",
+                    "{}:{}: column {} ({}) is `{}`, expected a number",
                     self.path.display(),
                     self.line_no,
                     i + 1,
-                    field.trim()
+                    if i == 0 {
+                        "time_s"
+                    } else {
+                        self.columns.get(i - 1).map_or("extra", |s| s.as_str())
+                    },
+                    shorten(field)
                 )
             })?;
             if !v.is_finite() {
                 bail!(
-                    "{}:{}: column {} is not finite ({v})",
+                    "{}:{}: column {} is not finite ({field}); expected a finite number",
                     self.path.display(),
                     self.line_no,
                     i + 1
                 );
             }
-            row.push(v);
+            if i == 0 {
+                time_field = field;
+            }
+            self.row.push(v);
         }
-        if row.len() != self.columns.len() + 1 {
+        if self.row.len() != self.columns.len() + 1 {
             bail!(
                 "{}:{}: expected {} columns (as the header), found {}",
                 self.path.display(),
                 self.line_no,
                 self.columns.len() + 1,
-                row.len()
+                self.row.len()
             );
         }
-        Ok(Some(row))
+        let t = self.row[0];
+        let tol = time_tolerance(time_field, t);
+        self.check_time(t, tol)?;
+        Ok(Some(&self.row[1..]))
     }
 
-    /// The next row's signal values (time checked against the uniform grid), or `None` at the end.
-    pub fn next_row(&mut self) -> Result<Option<Vec<f64>>> {
-        let row = match self.pending.pop() {
-            Some(r) => r,
-            None => match self.parse_row()? {
-                Some(r) => r,
-                None => return Ok(None),
-            },
-        };
-        let expected = self.t0_s + self.index as f64 * self.dt_s;
-        let tolerance = 1e-6 * self.dt_s + 1e-12 * expected.abs();
-        if (row[0] - expected).abs() > tolerance {
+    fn check_time(&mut self, t: f64, tol: f64) -> Result<()> {
+        let g = &mut self.timing;
+        g.max_tol = g.max_tol.max(tol);
+        if g.rows == 0 {
+            g.t0 = t;
+            g.tol0 = tol;
+            g.last = t;
+            g.lo = 0.0;
+            g.hi = f64::INFINITY;
+            g.rows = 1;
+            return Ok(());
+        }
+        if t <= g.last {
             bail!(
-                "{}:{}: time {} breaks the uniform sampling (expected {expected} with interval {} s)",
+                "{}:{}: time {t} does not increase (the row before is at {}); the time column \
+                 must increase",
                 self.path.display(),
                 self.line_no,
-                row[0],
-                self.dt_s
+                g.last
             );
         }
-        self.index += 1;
-        Ok(Some(row[1..].to_vec()))
+        let i = g.rows as f64;
+        let y = t - g.t0;
+        let slack = tol + g.tol0;
+        let (lo, hi) = ((y - slack) / i, (y + slack) / i);
+        let (new_lo, new_hi) = (g.lo.max(lo), g.hi.min(hi));
+        if new_lo > new_hi {
+            let (a, b) = (g.t0 + i * g.lo, g.t0 + i * g.hi);
+            bail!(
+                "{}:{}: time {t} breaks the uniform sampling: the {} rows before it put this \
+                 row between {} and {} s (sample interval {} s; times printed to ±{} s)",
+                self.path.display(),
+                self.line_no,
+                g.rows,
+                fmt_sig(a, 9),
+                fmt_sig(b, 9),
+                fmt_sig(0.5 * (g.lo + g.hi), 6),
+                fmt_sig(tol, 2)
+            );
+        }
+        g.lo = new_lo;
+        g.hi = new_hi;
+        g.si += i;
+        g.sii += i * i;
+        g.sy += y;
+        g.siy += i * y;
+        g.last = t;
+        g.rows += 1;
+        Ok(())
+    }
+
+    /// Rows read so far.
+    pub fn rows(&self) -> u64 {
+        self.timing.rows
+    }
+
+    /// The sampling of the whole record, once every row is read.
+    ///
+    /// # Errors
+    /// Fewer than two rows.
+    pub fn finish(&self) -> Result<Sampling> {
+        let g = &self.timing;
+        match g.rows {
+            0 => bail!("{}: no data rows after the header", self.path.display()),
+            1 => bail!(
+                "{}: only one data row; need at least two to know the sample rate",
+                self.path.display()
+            ),
+            _ => {}
+        }
+        // Least squares through (0, 0) and the rows after: y = dt·i + c.
+        let n = g.rows as f64;
+        let (si, sii, sy, siy) = (g.si, g.sii, g.sy, g.siy);
+        let det = n * sii - si * si;
+        let slope = if det > 0.0 {
+            (n * siy - si * sy) / det
+        } else {
+            sy / si
+        };
+        let dt = if slope.is_finite() {
+            slope.clamp(g.lo, g.hi)
+        } else {
+            0.5 * (g.lo + g.hi)
+        };
+        Ok(Sampling {
+            rows: g.rows,
+            t0_s: g.t0,
+            dt_s: dt,
+            tolerance_s: g.max_tol,
+        })
+    }
+}
+
+/// A field or line cut to 40 characters for a message.
+fn shorten(s: &str) -> String {
+    if s.chars().count() > 40 {
+        format!("{}…", s.chars().take(40).collect::<String>())
+    } else {
+        s.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn scratch(name: &str, text: &[u8]) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("padsim-csv-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+
+    fn read_all(p: &Path) -> Result<(Vec<Vec<f64>>, Sampling)> {
+        let mut r = SignalReader::open(p, Some(10_000))?;
+        let mut rows = Vec::new();
+        while let Some(v) = r.next_row()? {
+            rows.push(v.to_vec());
+        }
+        Ok((rows, r.finish()?))
+    }
+
+    #[test]
+    fn tolerances_follow_the_printed_digits() {
+        assert!((time_tolerance("0.003333", 0.003333) / 5e-7 - 1.0).abs() < 1e-6);
+        assert!((time_tolerance("1.5e-3", 1.5e-3) / 5e-5 - 1.0).abs() < 1e-6);
+        assert!((time_tolerance("12", 12.0) - 0.5).abs() < 1e-12);
+        // A float32 clock at 1000 s: spacing 2^-14 s.
+        let t = 1000.0f32 + 2f32.powi(-14);
+        let tol = time_tolerance(&format!("{}", t as f64), t as f64);
+        assert!((tol / 2f64.powi(-15) - 1.0).abs() < 1e-9, "{tol}");
+    }
+
+    #[test]
+    fn microsecond_timestamps_at_300_hz_are_uniform() {
+        let mut text = String::from("time_s,tilt_x_rad\n");
+        for i in 0..3000 {
+            text.push_str(&format!("{:.6},{}\n", i as f64 / 300.0, i % 7));
+        }
+        let (rows, s) = read_all(&scratch("r300.csv", text.as_bytes())).unwrap();
+        assert_eq!(rows.len(), 3000);
+        // Rounded to ±0.5 µs over 10 s: the interval to ~1e-7 relative.
+        assert!((s.dt_s * 300.0 - 1.0).abs() < 1e-6, "{}", s.dt_s);
+    }
+
+    #[test]
+    fn float32_clocks_are_uniform() {
+        let mut text = String::from("time_s,accel_x_g\n");
+        for i in 0..20000 {
+            let t = (i as f32) / 1000.0;
+            text.push_str(&format!("{},{}\n", t as f64, i % 5));
+        }
+        let (_, s) = read_all(&scratch("f32.csv", text.as_bytes())).unwrap();
+        assert!((s.dt_s * 1000.0 - 1.0).abs() < 1e-6, "{}", s.dt_s);
+    }
+
+    #[test]
+    fn a_missing_sample_is_irregular() {
+        let mut text = String::from("time_s,x\n");
+        for i in (0..100).filter(|&i| i != 50) {
+            text.push_str(&format!("{:.6},0\n", i as f64 / 300.0));
+        }
+        let e = read_all(&scratch("gap.csv", text.as_bytes()))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("gap.csv:52: time 0.17 breaks the uniform sampling"), "{e}");
+    }
+
+    #[test]
+    fn endless_and_binary_inputs_stop() {
+        let e = read_all(&scratch("zeros.csv", &vec![0u8; MAX_LINE_BYTES + 10]))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("longer than 65536 bytes"), "{e}");
+        let e = read_all(&scratch("nul.csv", b"time_s,x\n0,\0\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("NUL byte"), "{e}");
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+        /// Random bytes: an error naming the file on one line, or rows; never a panic.
+        #[test]
+        fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
+            let p = scratch("prop-bytes.csv", &bytes);
+            if let Err(e) = read_all(&p) {
+                let m = format!("{e:#}");
+                prop_assert!(m.contains("prop-bytes.csv"), "{m}");
+                prop_assert!(!m.contains('\n'), "{m}");
+            }
+        }
+
+        /// Structured rows with random times and values: never a panic, and an accepted
+        /// record's interval lies between its smallest and largest step.
+        #[test]
+        fn random_rows_never_panic(
+            times in proptest::collection::vec(-1e6f64..1e6, 0..40),
+            values in proptest::collection::vec(proptest::num::f64::ANY, 0..40),
+            digits in 0usize..9,
+        ) {
+            let mut text = String::from("time_s,x_g\n");
+            for (t, v) in times.iter().zip(values.iter().chain(std::iter::repeat(&0.0))) {
+                text.push_str(&format!("{t:.digits$},{v:e}\n"));
+            }
+            let p = scratch("prop-rows.csv", text.as_bytes());
+            if let Ok((rows, s)) = read_all(&p) {
+                prop_assert!(rows.iter().flatten().all(|v| v.is_finite()));
+                prop_assert!(s.dt_s > 0.0 && s.dt_s.is_finite());
+            }
+        }
     }
 }

@@ -5,6 +5,14 @@
 //! Every error reaches [`main`] once, which prints it on one line (`error: …`) and returns a
 //! non-zero exit code; nothing here panics on bad input.
 //!
+//! Rules every command follows, whatever it is (`docs/hardening.md`): its arguments pass the
+//! checks of [`args::harden`] (negative numbers are values; floats finite, durations and
+//! frequencies positive; errors on one line, exit code 2); before any work its cost is
+//! estimated and refused beyond the free space or [`limits::LIMITS`] ([`limits::preflight`],
+//! `--allow-large` lifts the limits); every output is written whole or not at all
+//! ([`output::AtomicFile`]); SIGINT/SIGTERM stop it promptly, say what was not written and exit
+//! with 128 + the signal ([`interrupt`]).
+//!
 //! Commands:
 //! - `padsim run`: the main job — a platform design on a site with an instrument under test,
 //!   reduced by a test procedure ([`run`]).
@@ -28,10 +36,14 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+
 pub mod analyze;
+pub mod args;
 pub mod batch;
 pub mod csv;
 pub mod dump;
+pub mod interrupt;
+pub mod limits;
 pub mod merge;
 pub mod output;
 pub mod paper;
@@ -46,9 +58,34 @@ pub mod validate;
 #[derive(Debug, Parser)]
 #[command(name = "padsim", version, long_about = None)]
 pub struct Cli {
+    /// Lift the documented limits on a command's output size (4 GiB), memory (4 GiB) and
+    /// estimated run time (2 h); the free space of the output's file system still applies.
+    #[arg(long, global = true)]
+    pub allow_large: bool,
     /// The command to run.
     #[command(subcommand)]
     pub command: Command,
+}
+
+impl Cli {
+    /// The command line as padsim parses it: clap's, with every command's arguments under the
+    /// rules of [`args::harden`].
+    pub fn command() -> clap::Command {
+        args::harden(<Cli as clap::CommandFactory>::command())
+    }
+
+    /// Parse `argv` (the program name first) under [`Cli::command`].
+    ///
+    /// # Errors
+    /// clap's error (a bad value, an unknown option; or a help request).
+    pub fn try_parse_args<I, T>(argv: I) -> Result<Cli, clap::Error>
+    where
+        I: IntoIterator<Item = T>,
+        T: Into<std::ffi::OsString> + Clone,
+    {
+        let matches = Cli::command().try_get_matches_from(argv)?;
+        <Cli as clap::FromArgMatches>::from_arg_matches(&matches)
+    }
 }
 
 /// The commands.
@@ -110,12 +147,35 @@ pub enum ListWhat {
     Psds,
 }
 
-/// Parse the process arguments, run the command, print any error on one line.
+/// Parse the process arguments, run the command, print any error on one line. Exit codes: 0
+/// done, 1 refused or failed, 2 bad arguments, 128 + N stopped by signal N.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    if let Err(e) = interrupt::install() {
+        eprintln!("error: cannot install the SIGINT/SIGTERM handlers: {e}");
+        return ExitCode::FAILURE;
+    }
+    let cli = match Cli::try_parse_args(std::env::args_os()) {
+        Ok(cli) => cli,
+        Err(e) => match args::one_line_clap_error(&e) {
+            Some(line) => {
+                eprintln!("{line}");
+                return ExitCode::from(2);
+            }
+            None => {
+                let _ = e.print();
+                return ExitCode::SUCCESS;
+            }
+        },
+    };
     match dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
+            if let Some(i) = e.downcast_ref::<interrupt::Interrupted>() {
+                interrupt::exit_now(i.signal);
+            }
+            if let Err(i) = interrupt::check() {
+                interrupt::exit_now(i.signal);
+            }
             if e.downcast_ref::<Reported>().is_none() {
                 eprintln!("error: {}", one_line(&e));
             }
@@ -124,8 +184,9 @@ pub fn main() -> ExitCode {
     }
 }
 
-/// Run one parsed command.
+/// Run one parsed command, after its [`limits::preflight`].
 pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
+    limits::preflight(&cli.command, cli.allow_large)?;
     match cli.command {
         Command::Run(a) => run::run(a),
         Command::Batch(a) => batch::run(a),

@@ -40,14 +40,44 @@ fn table_err(origin: &str, line: usize, message: String) -> SpectraError {
     }
 }
 
+/// The largest PSD table file read (4 MiB, some 100 000 rows): a larger file, or a pipe or
+/// device that gives more, is refused.
+pub const MAX_TABLE_BYTES: u64 = 4 << 20;
+
 impl TablePsd {
-    /// Reads a table from a file; the file name is the model's name and appears in every error.
+    /// Reads a table from a file (at most [`MAX_TABLE_BYTES`]); the file name is the model's name and appears in every error.
     pub fn from_csv_path(path: impl AsRef<Path>, unit: SignalUnit) -> Result<Self, SpectraError> {
         let path = path.as_ref();
         let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| SpectraError::Io {
+        let io = |message: String| SpectraError::Io {
             path: origin.clone(),
-            message: e.to_string(),
+            message,
+        };
+        let meta = std::fs::metadata(path).map_err(|e| io(e.to_string()))?;
+        if meta.is_dir() {
+            return Err(io("is a folder, expected a PSD table file".into()));
+        }
+        if meta.is_file() && meta.len() > MAX_TABLE_BYTES {
+            return Err(io(format!(
+                "{} bytes, more than a PSD table's limit of {MAX_TABLE_BYTES} bytes",
+                meta.len()
+            )));
+        }
+        // A pipe or a device is read up to the limit and no further (`/dev/zero` never ends).
+        let file = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
+        let mut bytes = Vec::new();
+        std::io::Read::read_to_end(&mut std::io::Read::take(file, MAX_TABLE_BYTES + 1), &mut bytes)
+            .map_err(|e| io(e.to_string()))?;
+        if bytes.len() as u64 > MAX_TABLE_BYTES {
+            return Err(io(format!(
+                "more than a PSD table's limit of {MAX_TABLE_BYTES} bytes (not a table?)"
+            )));
+        }
+        let text = String::from_utf8(bytes).map_err(|e| {
+            io(format!(
+                "not UTF-8 text (byte {} is invalid): not a PSD table",
+                e.utf8_error().valid_up_to()
+            ))
         })?;
         Self::from_csv_str(&text, &origin, unit)
     }
