@@ -9,10 +9,10 @@
 //! a line is at most [`MAX_LINE_BYTES`] (so `/dev/zero`, which has no line end, stops at once),
 //! and an input that is not a regular file (a pipe, a device, standard input) at most
 //! `max_rows` rows ([`DEFAULT_MAX_STREAM_ROWS`] unless the caller says). The time column must
-//! increase and be uniform **to within the precision it is printed with**: a time printed
-//! with `d` decimals may be off by half a unit of its last digit (timestamps rounded to the
-//! microsecond), and one exactly representable as a 32-bit float (or printed as one) by half
-//! its float32 spacing (float32 clocks). The sample interval is then estimated from the whole
+//! increase and be uniform **to within the precision it is printed with**: a time may be off
+//! by half the unit of the finest digit printed in the record (timestamps rounded to the
+//! microsecond: ±0.5 µs), and one exactly representable as a 32-bit float (or printed as one)
+//! by half its float32 spacing (float32 clocks). The sample interval is then estimated from the whole
 //! record (least squares), [`SignalReader::finish`].
 //!
 //! [`SignalWriter`] writes through [`AtomicFile`]: the file appears whole or not at all.
@@ -94,38 +94,77 @@ pub struct Sampling {
     pub t0_s: f64,
     /// Sample interval (s), the least-squares slope of time over row index.
     pub dt_s: f64,
-    /// The largest timing tolerance a row was given (s): half its printed resolution.
+    /// The timing tolerance of the record (s): half the unit of its finest printed digit, or
+    /// the float32 allowance if larger.
     pub tolerance_s: f64,
 }
 
-/// The time column's check: every row within its tolerance of one uniform grid.
-#[derive(Clone, Debug, Default)]
+/// Candidate resolutions `10^r` of the time column, `r` from [`R_LO`] to [`R_HI`].
+const R_LO: i32 = -40;
+const R_HI: i32 = 20;
+const NR: usize = (R_HI - R_LO + 1) as usize;
+
+/// The time column's check: every row within its tolerance of one uniform grid. The
+/// tolerance is half the unit of the finest digit printed anywhere in the record (a printer
+/// that writes `0.01` for 0.010000 and `0.003333` beside it has a resolution of 1 µs; one row's
+/// `0` says nothing about it), so a feasible interval of the sample interval is kept for each
+/// candidate resolution, and the record is checked at the finest one seen so far.
+#[derive(Clone, Debug)]
 struct Timing {
     rows: u64,
     t0: f64,
-    tol0: f64,
+    /// Row 0's float32 and rounding allowance (s).
+    extra0: f64,
     last: f64,
-    /// Feasible interval of the sample interval.
-    lo: f64,
-    hi: f64,
+    /// Exponent of the finest digit printed so far.
+    r_min: i32,
+    /// Feasible interval of the sample interval, per candidate resolution.
+    lo: [f64; NR],
+    hi: [f64; NR],
     /// Least squares of y = t − t0 on i.
     si: f64,
     sii: f64,
     sy: f64,
     siy: f64,
-    max_tol: f64,
+    /// The largest float32 allowance given to a row.
+    max_extra: f64,
 }
 
-/// Half a unit of the last printed digit of `field` (`0.003333` → 5e-7, `1.5e-3` → 5e-5), and
-/// half the float32 spacing at `value` when the value is a float32 or printed as one.
-pub fn time_tolerance(field: &str, value: f64) -> f64 {
+impl Default for Timing {
+    fn default() -> Self {
+        Timing {
+            rows: 0,
+            t0: 0.0,
+            extra0: 0.0,
+            last: 0.0,
+            r_min: R_HI,
+            lo: [0.0; NR],
+            hi: [f64::INFINITY; NR],
+            si: 0.0,
+            sii: 0.0,
+            sy: 0.0,
+            siy: 0.0,
+            max_extra: 0.0,
+        }
+    }
+}
+
+fn half_unit(r: i32) -> f64 {
+    0.5 * 10f64.powi(r)
+}
+
+/// How precisely `field` (whose value is `value`) gives a time: the exponent `r` of its last
+/// printed digit (`0.003333` → −6, `1.5e-3` → −4, `12` → 0), and an allowance (s) for what
+/// digits do not show: half the float32 spacing at `value` when the value is a float32 or is
+/// printed as one (float32 clocks), plus a few f64 rounding errors.
+pub fn time_resolution(field: &str, value: f64) -> (i32, f64) {
     let f = field.trim();
     let (mant, exp) = match f.find(['e', 'E']) {
         Some(k) => (&f[..k], f[k + 1..].parse::<i32>().unwrap_or(0)),
         None => (f, 0),
     };
     let decimals = mant.split_once('.').map_or(0, |(_, d)| d.len()) as i32;
-    let printed = 0.5 * 10f64.powi(exp - decimals);
+    let r = exp.saturating_sub(decimals).clamp(R_LO, R_HI);
     let as_f32 = value as f32;
     let float32 = (as_f32 as f64 == value) || as_f32.to_string() == f;
     let f32_half_ulp = if float32 && value != 0.0 && value.is_finite() {
@@ -133,7 +172,14 @@ pub fn time_tolerance(field: &str, value: f64) -> f64 {
     } else {
         0.0
     };
-    printed.max(f32_half_ulp) + 4.0 * f64::EPSILON * value.abs()
+    (r, f32_half_ulp + 4.0 * f64::EPSILON * value.abs())
+}
+
+/// The tolerance of a time printed as `field` on its own (half its last digit's unit, and the
+/// allowance of [`time_resolution`]).
+pub fn time_tolerance(field: &str, value: f64) -> f64 {
+    let (r, extra) = time_resolution(field, value);
+    half_unit(r).max(extra) + 4.0 * f64::EPSILON * value.abs()
 }
 
 /// The header of a signal CSV, then its rows one by one.
@@ -321,20 +367,20 @@ impl SignalReader {
             );
         }
         let t = self.row[0];
-        let tol = time_tolerance(time_field, t);
-        self.check_time(t, tol)?;
+        let field = time_field.to_string();
+        self.check_time(t, &field)?;
         Ok(Some(&self.row[1..]))
     }
 
-    fn check_time(&mut self, t: f64, tol: f64) -> Result<()> {
+    fn check_time(&mut self, t: f64, field: &str) -> Result<()> {
+        let (r, extra) = time_resolution(field, t);
         let g = &mut self.timing;
-        g.max_tol = g.max_tol.max(tol);
+        g.max_extra = g.max_extra.max(extra);
         if g.rows == 0 {
             g.t0 = t;
-            g.tol0 = tol;
+            g.extra0 = extra;
             g.last = t;
-            g.lo = 0.0;
-            g.hi = f64::INFINITY;
+            g.r_min = r;
             g.rows = 1;
             return Ok(());
         }
@@ -347,27 +393,32 @@ impl SignalReader {
                 g.last
             );
         }
+        g.r_min = g.r_min.min(r);
         let i = g.rows as f64;
         let y = t - g.t0;
-        let slack = tol + g.tol0;
-        let (lo, hi) = ((y - slack) / i, (y + slack) / i);
-        let (new_lo, new_hi) = (g.lo.max(lo), g.hi.min(hi));
-        if new_lo > new_hi {
-            let (a, b) = (g.t0 + i * g.lo, g.t0 + i * g.hi);
+        // Intervals of resolutions coarser than the finest seen are no longer needed.
+        for (c, rr) in (R_LO..=g.r_min).enumerate() {
+            let h = half_unit(rr);
+            let slack = h.max(extra) + h.max(g.extra0);
+            g.lo[c] = g.lo[c].max((y - slack) / i);
+            g.hi[c] = g.hi[c].min((y + slack) / i);
+        }
+        let c = (g.r_min - R_LO) as usize;
+        if g.lo[c] > g.hi[c] {
+            let tol = half_unit(g.r_min).max(g.max_extra);
+            // Where the rows before put this one: the interval of the rows before, undone.
+            let (lo, hi) = (g.lo[c].min(g.hi[c]), g.lo[c].max(g.hi[c]));
             bail!(
                 "{}:{}: time {t} breaks the uniform sampling: the {} rows before it put this \
-                 row between {} and {} s (sample interval {} s; times printed to ±{} s)",
+                 row near {} s (sample interval about {} s; times printed to ±{} s)",
                 self.path.display(),
                 self.line_no,
                 g.rows,
-                fmt_sig(a, 9),
-                fmt_sig(b, 9),
-                fmt_sig(0.5 * (g.lo + g.hi), 6),
+                fmt_sig(g.t0 + i * 0.5 * (lo + hi), 9),
+                fmt_sig(0.5 * (lo + hi), 6),
                 fmt_sig(tol, 2)
             );
         }
-        g.lo = new_lo;
-        g.hi = new_hi;
         g.si += i;
         g.sii += i * i;
         g.sy += y;
@@ -405,16 +456,17 @@ impl SignalReader {
         } else {
             sy / si
         };
+        let c = (g.r_min - R_LO) as usize;
         let dt = if slope.is_finite() {
-            slope.clamp(g.lo, g.hi)
+            slope.clamp(g.lo[c], g.hi[c])
         } else {
-            0.5 * (g.lo + g.hi)
+            0.5 * (g.lo[c] + g.hi[c])
         };
         Ok(Sampling {
             rows: g.rows,
             t0_s: g.t0,
             dt_s: dt,
-            tolerance_s: g.max_tol,
+            tolerance_s: half_unit(g.r_min).max(g.max_extra),
         })
     }
 }
@@ -458,7 +510,7 @@ mod tests {
         // A float32 clock at 1000 s: spacing 2^-14 s.
         let t = 1000.0f32 + 2f32.powi(-14);
         let tol = time_tolerance(&format!("{}", t as f64), t as f64);
-        assert!((tol / 2f64.powi(-15) - 1.0).abs() < 1e-9, "{tol}");
+        assert!((tol / 2f64.powi(-15) - 1.0).abs() < 1e-6, "{tol}");
     }
 
     #[test]

@@ -190,8 +190,9 @@ pub fn print_stdout(text: &str) -> Result<()> {
     }
 }
 
-/// `x` with `sig` significant digits: fixed point between 1e-3 and 1e5, scientific notation
-/// outside (`1.234e-12`), so huge and tiny values stay readable; never `inf` or `NaN` for a
+/// `x` with at most `sig` significant digits (trailing zeros dropped): fixed point between
+/// 1e-3 and 1e5, scientific notation outside (`1.234e-12`), so huge and tiny values stay
+/// readable; never `inf` or `NaN` for a
 /// finite `x` (non-finite values print as `inf`/`NaN`, which no caller should hand it).
 pub fn fmt_sig(x: f64, sig: usize) -> String {
     let sig = sig.max(1);
@@ -202,10 +203,21 @@ pub fn fmt_sig(x: f64, sig: usize) -> String {
         return x.to_string();
     }
     let e = x.abs().log10().floor() as i32;
+    let trim = |s: String| -> String {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    };
     if (-3..5).contains(&e) {
-        format!("{:.*}", (sig as i32 - 1 - e).max(0) as usize, x)
+        trim(format!("{:.*}", (sig as i32 - 1 - e).max(0) as usize, x))
     } else {
-        format!("{:.*e}", sig - 1, x)
+        let s = format!("{:.*e}", sig - 1, x);
+        match s.split_once('e') {
+            Some((m, exp)) => format!("{}e{exp}", trim(m.to_string())),
+            None => s,
+        }
     }
 }
 
@@ -216,8 +228,9 @@ mod tests {
     #[test]
     fn significant_digits() {
         assert_eq!(fmt_sig(333.333_333_333_37, 6), "333.333");
-        assert_eq!(fmt_sig(1e-300, 4), "1.000e-300");
-        assert_eq!(fmt_sig(-2.5e17, 3), "-2.50e17");
+        assert_eq!(fmt_sig(100.0, 6), "100");
+        assert_eq!(fmt_sig(1e-300, 4), "1e-300");
+        assert_eq!(fmt_sig(-2.5e17, 3), "-2.5e17");
         assert_eq!(fmt_sig(0.0, 3), "0");
         assert_eq!(fmt_sig(0.01234, 3), "0.0123");
     }

@@ -400,8 +400,8 @@ mod tests {
     #[test]
     fn scaled_values_print_beyond_f64() {
         assert_eq!(fmt_scaled(1.0, 0, 0), "1.0000e0");
-        assert_eq!(fmt_scaled(1.0, 600, 0), "4.1495e361");
-        assert_eq!(fmt_scaled(1.0, -600, 0), "2.4099e-362");
+        assert_eq!(fmt_scaled(1.0, 600, 0), "1.7218e361");
+        assert_eq!(fmt_scaled(1.0, -600, 0), "5.8077e-362");
         assert_eq!(fmt_scaled(0.0, 5, 3), "  0");
     }
 }

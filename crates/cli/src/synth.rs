@@ -215,6 +215,17 @@ pub fn run(a: SynthArgs) -> Result<()> {
             fmt_sig(0.5 * a.rate_hz, 6)
         );
     }
+    // The synthesis's pyramid divides the rate by 4 per level, at most 40 levels.
+    let f_min_lowest = a.rate_hz / (8.0 * 4f64.powi(40));
+    if a.f_min_hz <= f_min_lowest {
+        bail!(
+            "--f-min-hz {} is too far below --rate-hz {}: at least {} Hz (the synthesis spans \
+             at most 40 factors of 4 below the rate)",
+            fmt_sig(a.f_min_hz, 6),
+            fmt_sig(a.rate_hz, 6),
+            fmt_sig(f_min_lowest, 3)
+        );
+    }
     let frames_f = frames(&a);
     if frames_f > MAX_ROWS {
         bail!(

@@ -312,9 +312,15 @@ fn bad(
     value: impl fmt::Display,
     expected: impl Into<String>,
 ) -> GroundError {
+    // A huge or tiny number in scientific notation, not 300 digits.
+    let text = value.to_string();
+    let value = match text.parse::<f64>() {
+        Ok(v) if text.len() > 16 => format!("{v:e}"),
+        _ => text,
+    };
     GroundError::BadParameter {
         parameter,
-        value: value.to_string(),
+        value,
         expected: expected.into(),
     }
 }
