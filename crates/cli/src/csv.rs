@@ -113,20 +113,24 @@ const NR: usize = (R_HI - R_LO + 1) as usize;
 struct Timing {
     rows: u64,
     t0: f64,
-    /// Row 0's float32 and rounding allowance (s).
+    /// Row 0's float32 allowance and f64 rounding (s).
     extra0: f64,
+    eps0: f64,
     last: f64,
     /// Exponent of the finest digit printed so far.
     r_min: i32,
-    /// Feasible interval of the sample interval, per candidate resolution.
-    lo: [f64; NR],
-    hi: [f64; NR],
+    /// Feasible interval of the sample interval, per candidate resolution, without ([0]) and
+    /// with ([1]) the float32 allowance.
+    lo: [[f64; NR]; 2],
+    hi: [[f64; NR]; 2],
+    /// Every row so far is a float32 (or printed as one): the allowance applies.
+    all_f32: bool,
     /// Least squares of y = t − t0 on i.
     si: f64,
     sii: f64,
     sy: f64,
     siy: f64,
-    /// The largest float32 allowance given to a row.
+    /// The largest float32 allowance a row asked for.
     max_extra: f64,
 }
 
@@ -136,10 +140,12 @@ impl Default for Timing {
             rows: 0,
             t0: 0.0,
             extra0: 0.0,
+            eps0: 0.0,
             last: 0.0,
             r_min: R_HI,
-            lo: [0.0; NR],
-            hi: [f64::INFINITY; NR],
+            lo: [[0.0; NR]; 2],
+            hi: [[f64::INFINITY; NR]; 2],
+            all_f32: true,
             si: 0.0,
             sii: 0.0,
             sy: 0.0,
@@ -154,10 +160,10 @@ fn half_unit(r: i32) -> f64 {
 }
 
 /// How precisely `field` (whose value is `value`) gives a time: the exponent `r` of its last
-/// printed digit (`0.003333` → −6, `1.5e-3` → −4, `12` → 0), and an allowance (s) for what
-/// digits do not show: half the float32 spacing at `value` when the value is a float32 or is
-/// printed as one (float32 clocks), plus a few f64 rounding errors.
-pub fn time_resolution(field: &str, value: f64) -> (i32, f64) {
+/// printed digit (`0.003333` → −6, `1.5e-3` → −4, `12` → 0); half the float32 spacing at
+/// `value` if the value is a float32 or is printed as one (0 otherwise: a record of float32
+/// clock times is allowed that much); and a few f64 rounding errors of `value`.
+pub fn time_resolution(field: &str, value: f64) -> (i32, f64, f64) {
     let f = field.trim();
     let (mant, exp) = match f.find(['e', 'E']) {
         Some(k) => (&f[..k], f[k + 1..].parse::<i32>().unwrap_or(0)),
@@ -172,14 +178,14 @@ pub fn time_resolution(field: &str, value: f64) -> (i32, f64) {
     } else {
         0.0
     };
-    (r, f32_half_ulp + 4.0 * f64::EPSILON * value.abs())
+    (r, f32_half_ulp, 4.0 * f64::EPSILON * value.abs())
 }
 
-/// The tolerance of a time printed as `field` on its own (half its last digit's unit, and the
-/// allowance of [`time_resolution`]).
+/// The tolerance of a time printed as `field` on its own (half its last digit's unit, or the
+/// float32 allowance of [`time_resolution`], and f64 rounding).
 pub fn time_tolerance(field: &str, value: f64) -> f64 {
-    let (r, extra) = time_resolution(field, value);
-    half_unit(r).max(extra) + 4.0 * f64::EPSILON * value.abs()
+    let (r, f32_ulp, eps) = time_resolution(field, value);
+    half_unit(r).max(f32_ulp) + eps
 }
 
 /// The header of a signal CSV, then its rows one by one.
@@ -373,12 +379,14 @@ impl SignalReader {
     }
 
     fn check_time(&mut self, t: f64, field: &str) -> Result<()> {
-        let (r, extra) = time_resolution(field, t);
+        let (r, f32_ulp, eps) = time_resolution(field, t);
         let g = &mut self.timing;
-        g.max_extra = g.max_extra.max(extra);
+        g.all_f32 &= f32_ulp > 0.0 || t == 0.0;
+        g.max_extra = g.max_extra.max(f32_ulp);
         if g.rows == 0 {
             g.t0 = t;
-            g.extra0 = extra;
+            g.extra0 = f32_ulp;
+            g.eps0 = eps;
             g.last = t;
             g.r_min = r;
             g.rows = 1;
@@ -399,15 +407,18 @@ impl SignalReader {
         // Intervals of resolutions coarser than the finest seen are no longer needed.
         for (c, rr) in (R_LO..=g.r_min).enumerate() {
             let h = half_unit(rr);
-            let slack = h.max(extra) + h.max(g.extra0);
-            g.lo[c] = g.lo[c].max((y - slack) / i);
-            g.hi[c] = g.hi[c].min((y + slack) / i);
+            for (k, (lo, hi)) in g.lo.iter_mut().zip(g.hi.iter_mut()).enumerate() {
+                let (x, x0) = if k == 1 { (f32_ulp, g.extra0) } else { (0.0, 0.0) };
+                let slack = h.max(x) + h.max(x0) + eps + g.eps0;
+                lo[c] = lo[c].max((y - slack) / i);
+                hi[c] = hi[c].min((y + slack) / i);
+            }
         }
         let c = (g.r_min - R_LO) as usize;
-        if g.lo[c] > g.hi[c] {
-            let tol = half_unit(g.r_min).max(g.max_extra);
-            // Where the rows before put this one: the interval of the rows before, undone.
-            let (lo, hi) = (g.lo[c].min(g.hi[c]), g.lo[c].max(g.hi[c]));
+        let k = usize::from(g.all_f32);
+        if g.lo[k][c] > g.hi[k][c] {
+            let tol = half_unit(g.r_min).max(if g.all_f32 { g.max_extra } else { 0.0 });
+            let (lo, hi) = (g.lo[k][c], g.hi[k][c]);
             bail!(
                 "{}:{}: time {t} breaks the uniform sampling: the {} rows before it put this \
                  row near {} s (sample interval about {} s; times printed to ±{} s)",
@@ -457,16 +468,17 @@ impl SignalReader {
             sy / si
         };
         let c = (g.r_min - R_LO) as usize;
+        let k = usize::from(g.all_f32);
         let dt = if slope.is_finite() {
-            slope.clamp(g.lo[c], g.hi[c])
+            slope.clamp(g.lo[k][c], g.hi[k][c])
         } else {
-            0.5 * (g.lo[c] + g.hi[c])
+            0.5 * (g.lo[k][c] + g.hi[k][c])
         };
         Ok(Sampling {
             rows: g.rows,
             t0_s: g.t0,
             dt_s: dt,
-            tolerance_s: half_unit(g.r_min).max(g.max_extra),
+            tolerance_s: half_unit(g.r_min).max(if g.all_f32 { g.max_extra } else { 0.0 }),
         })
     }
 }

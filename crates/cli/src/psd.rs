@@ -201,12 +201,19 @@ pub fn run(a: PsdArgs) -> Result<()> {
                 None => (
                     false,
                     Some(format!(
-                        "column `{name}` is {} ({}) and `{}` is {} ({}): not compared",
+                        "column `{name}` is {} ({}) and `{}` is {} ({}): not compared{}",
                         r.dimension.describe(),
                         r.unit.symbol,
                         m.name(),
                         mu.dimension.describe(),
-                        mu.unit.symbol
+                        mu.unit.symbol,
+                        if a.compare_unit.is_none()
+                            && a.compare.as_deref().is_some_and(|c| padsim_spectra::builtin(c).is_none())
+                        {
+                            " (a table's unit is given by --compare-unit)"
+                        } else {
+                            ""
+                        }
                     )),
                 ),
             },

@@ -186,7 +186,13 @@ fn check_accuracy(synth: &ChannelSynth, what: &str, a: &SynthArgs) -> Result<()>
     }
     let above = synth.mean_square_above_nyquist();
     let inside = synth.expected_mean_square();
-    if above > 0.1 * (above + inside) && above.is_finite() {
+    if !above.is_finite() {
+        eprintln!(
+            "warning: {what} has an unbounded mean square above the Nyquist frequency {} Hz \
+             (its integral diverges there), which the record leaves out",
+            fmt_sig(0.5 * a.rate_hz, 4)
+        );
+    } else if above > 0.1 * (above + inside) {
         eprintln!(
             "warning: {what} holds {:.0} % of its mean square above the Nyquist frequency {} Hz, \
              which the record leaves out (raise --rate-hz to include it)",
@@ -195,6 +201,15 @@ fn check_accuracy(synth: &ChannelSynth, what: &str, a: &SynthArgs) -> Result<()>
         );
     }
     Ok(())
+}
+
+/// A mean square for a message: its value, or "unbounded" where the model's integral diverges.
+fn mean_square_text(x: f64) -> String {
+    if x.is_finite() {
+        fmt_sig(x, 4)
+    } else {
+        "unbounded (the model's integral diverges)".into()
+    }
 }
 
 /// Run `padsim synth`.
@@ -324,7 +339,7 @@ fn one_channel(a: &SynthArgs, spec: &str, frames: u64, opts: SynthOptions) -> Re
         fmt_sig((sum_sq / frames as f64).sqrt(), 5),
         fmt_sig(a.f_min_hz, 2),
         fmt_sig(synth.expected_mean_square().sqrt() * factor, 5),
-        fmt_sig(synth.mean_square_above_nyquist() * factor * factor, 4),
+        mean_square_text(synth.mean_square_above_nyquist() * factor * factor),
     );
     Ok(())
 }
@@ -380,7 +395,7 @@ fn site_channels(a: &SynthArgs, frames: u64, opts: SynthOptions) -> Result<()> {
                 fmt_sig((s / frames as f64).sqrt(), 4),
                 c.si_unit(),
                 fmt_sig(synth.rms_expected_si(c), 4),
-                fmt_sig(left_out, 3),
+                mean_square_text(left_out),
                 c.si_unit()
             )
         })
