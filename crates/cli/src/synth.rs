@@ -132,37 +132,52 @@ pub fn estimate(a: &SynthArgs) -> Option<Estimate> {
     })
 }
 
-/// The worst error of `synth`'s realised PSD against its target (dB) in the 1/3-decade bands
-/// from 2·f_min to 0.45·rate where the model is positive, with the band; `None` if no band.
+/// The worst error of `synth`'s realised PSD against its target (dB), band power against band
+/// power, over the 1/3-decade bands from 2·f_min to 0.45·rate that hold at least 1e-6 of the
+/// strongest band's power (the target's band integrals exact, the realised PSD's integrated in
+/// log f on 33 points per band: it is smooth on the filters' resolution); with the band.
+/// `None` if no band.
 pub fn synthesis_error_db(synth: &ChannelSynth) -> Option<(f64, f64, f64)> {
     let opts = synth.options();
+    let psd = synth.psd();
     let bands = third_decade_bands(2.0 * opts.f_min_hz, 0.45 * synth.rate_hz());
+    let target: Vec<f64> = bands.iter().map(|&(f1, f2)| psd.band_integral(f1, f2)).collect();
+    let peak = target.iter().cloned().filter(|t| t.is_finite()).fold(0.0, f64::max);
     let mut worst: Option<(f64, f64, f64)> = None;
-    for (f1, f2) in bands {
-        const N: usize = 9;
-        let (mut target, mut real) = (0.0, 0.0);
-        let mut positive = true;
-        for k in 0..N {
-            let f = f1 * (f2 / f1).powf(k as f64 / (N - 1) as f64);
-            let w = if k == 0 || k == N - 1 { 0.5 } else { 1.0 };
-            let t = synth.target_psd(f);
-            if !(t > 0.0 && t.is_finite()) {
-                positive = false;
-                break;
-            }
-            target += w * f * t;
-            real += w * f * synth.realised_psd(f);
-        }
-        if !positive {
+    for (&(f1, f2), &t) in bands.iter().zip(&target) {
+        if !(t.is_finite() && t > 0.0 && t >= 1e-6 * peak) {
             continue;
         }
-        let db = 10.0 * (real / target).log10();
+        const N: usize = 33;
+        let h = (f2 / f1).ln() / (N - 1) as f64;
+        let mut real = 0.0;
+        for k in 0..N {
+            let f = f1 * (k as f64 * h).exp();
+            let w = if k == 0 || k == N - 1 { 0.5 } else { 1.0 };
+            real += w * h * f * synth.realised_psd(f);
+        }
+        let db = 10.0 * (real / t).log10();
         let db = if db.is_finite() { db } else { f64::INFINITY };
         if worst.is_none_or(|w| db.abs() > w.0.abs()) {
             worst = Some((db, f1, f2));
         }
     }
     worst
+}
+
+/// The mean square of the synthesised signal, `∫ realised_psd` from f_min/4 to Nyquist (log
+/// trapezoid, 60 points per decade).
+fn realised_mean_square(synth: &ChannelSynth) -> f64 {
+    let (f1, f2) = (0.25 * synth.options().f_min_hz, 0.5 * synth.rate_hz());
+    let n = ((f2 / f1).log10() * 60.0).ceil().max(2.0) as usize;
+    let h = (f2 / f1).ln() / n as f64;
+    (0..=n)
+        .map(|k| {
+            let f = f1 * (k as f64 * h).exp();
+            let w = if k == 0 || k == n { 0.5 } else { 1.0 };
+            w * h * f * synth.realised_psd(f)
+        })
+        .sum()
 }
 
 fn check_accuracy(synth: &ChannelSynth, what: &str, a: &SynthArgs) -> Result<()> {
@@ -186,6 +201,15 @@ fn check_accuracy(synth: &ChannelSynth, what: &str, a: &SynthArgs) -> Result<()>
     }
     let above = synth.mean_square_above_nyquist();
     let inside = synth.expected_mean_square();
+    let realised = realised_mean_square(synth);
+    if inside > 0.0 && inside.is_finite() && (realised / inside - 1.0).abs() > 0.1 {
+        eprintln!(
+            "warning: {what}'s record will hold {:.0} % of the model's mean square between \
+             --f-min-hz and Nyquist: the synthesis follows the model up to 0.45 x --rate-hz, \
+             and the model has much of its power above that (raise --rate-hz)",
+            100.0 * realised / inside
+        );
+    }
     if !above.is_finite() {
         eprintln!(
             "warning: {what} has an unbounded mean square above the Nyquist frequency {} Hz \
@@ -331,8 +355,20 @@ fn one_channel(a: &SynthArgs, spec: &str, frames: u64, opts: SynthOptions) -> Re
     crate::interrupt::check()?;
     w.finish()?;
     progress.finish_and_clear();
+    let inside = synth.expected_mean_square();
+    let slow = psd.band_integral(a.f_min_hz, (1.0 / a.duration_s).max(a.f_min_hz));
+    let slow_note = if inside > 0.0 && slow.is_finite() && slow > 0.01 * inside {
+        format!(
+            "; {:.0} % of the model's mean square lies below 1/duration = {} Hz, which a record \
+             this short shows only in part",
+            100.0 * slow / inside,
+            fmt_sig(1.0 / a.duration_s, 3)
+        )
+    } else {
+        String::new()
+    };
     eprintln!(
-        "synthesised {frames} samples of `{}` at {} Hz to {}: rms {} {out_unit} (model between {} Hz and Nyquist: {} {out_unit}); mean square above Nyquist left out: {} ({out_unit})^2",
+        "synthesised {frames} samples of `{}` at {} Hz to {}: rms {} {out_unit} (model between {} Hz and Nyquist: {} {out_unit}); mean square above Nyquist left out: {} ({out_unit})^2{slow_note}",
         psd.name(),
         fmt_sig(a.rate_hz, 6),
         a.output.display(),
