@@ -188,6 +188,56 @@ pub fn time_tolerance(field: &str, value: f64) -> f64 {
     half_unit(r).max(f32_ulp) + eps
 }
 
+/// Opens `path` for reading; a FIFO without a writer does not block the open — it is opened
+/// non-blocking, set blocking again, and read through [`FifoReader`].
+fn open_nonblocking(path: &Path, meta: &std::fs::Metadata) -> std::io::Result<Box<dyn Read>> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if meta.file_type().is_fifo() {
+            use rustix::fs::{Mode, OFlags};
+            let fd = rustix::fs::open(path, OFlags::RDONLY | OFlags::NONBLOCK | OFlags::CLOEXEC, Mode::empty())?;
+            let flags = rustix::fs::fcntl_getfl(&fd)?;
+            rustix::fs::fcntl_setfl(&fd, flags & !OFlags::NONBLOCK)?;
+            return Ok(Box::new(FifoReader {
+                file: File::from(fd),
+                started: false,
+                deadline: std::time::Instant::now() + FIFO_WRITER_WAIT,
+            }));
+        }
+    }
+    let _ = meta;
+    Ok(Box::new(File::open(path)?))
+}
+
+/// How long a FIFO is waited for a program to write to it (5 s) before it counts as empty.
+pub const FIFO_WRITER_WAIT: std::time::Duration = std::time::Duration::from_secs(5);
+
+/// A FIFO opened without waiting for its writer: until the first byte comes, the end of input
+/// means "no writer yet" (looked at again every 20 ms, for [`FIFO_WRITER_WAIT`]); after it,
+/// the end.
+struct FifoReader {
+    file: File,
+    started: bool,
+    deadline: std::time::Instant,
+}
+
+impl Read for FifoReader {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        loop {
+            let n = self.file.read(buf)?;
+            if n > 0 || self.started || buf.is_empty() {
+                self.started |= n > 0;
+                return Ok(n);
+            }
+            if std::time::Instant::now() >= self.deadline || crate::interrupt::requested() {
+                return Ok(0);
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+    }
+}
+
 /// The header of a signal CSV, then its rows one by one.
 pub struct SignalReader {
     input: BufReader<Box<dyn Read>>,
@@ -214,16 +264,13 @@ impl SignalReader {
         if meta.is_dir() {
             bail!("{}: is a folder, expected a signal CSV file", path.display());
         }
-        let file = File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+        let file = open_nonblocking(path, &meta)
+            .with_context(|| format!("cannot open {}", path.display()))?;
         let (input, file_bytes, max_rows): (Box<dyn Read>, _, _) = if meta.is_file() {
             // A file that grows while it is read (a log being written) is read as it was.
             (Box::new(file.take(meta.len())), Some(meta.len()), None)
         } else {
-            (
-                Box::new(file),
-                None,
-                Some(max_rows.unwrap_or(DEFAULT_MAX_STREAM_ROWS)),
-            )
+            (file, None, Some(max_rows.unwrap_or(DEFAULT_MAX_STREAM_ROWS)))
         };
         let mut r = SignalReader {
             input: BufReader::with_capacity(1 << 16, input),
@@ -238,8 +285,13 @@ impl SignalReader {
         };
         let Some(header) = r.next_content_line()? else {
             bail!(
-                "{}: the file is empty; expected a header line `time_s,<column>...`",
-                path.display()
+                "{}: {}; expected a header line `time_s,<column>...`",
+                path.display(),
+                if r.file_bytes.is_some() {
+                    "the file is empty"
+                } else {
+                    "nothing to read (an empty pipe, or a FIFO no program wrote to within 5 s)"
+                }
             );
         };
         let cols: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();

@@ -40,8 +40,8 @@ fn table_err(origin: &str, line: usize, message: String) -> SpectraError {
     }
 }
 
-/// The largest PSD table file read (4 MiB, some 100 000 rows): a larger file, or a pipe or
-/// device that gives more, is refused.
+/// The largest PSD table file read (4 MiB, some 100 000 rows): a larger file is refused, as is
+/// anything that is not a regular file (a FIFO blocks, `/dev/zero` never ends).
 pub const MAX_TABLE_BYTES: u64 = 4 << 20;
 
 impl TablePsd {
@@ -57,13 +57,20 @@ impl TablePsd {
         if meta.is_dir() {
             return Err(io("is a folder, expected a PSD table file".into()));
         }
-        if meta.is_file() && meta.len() > MAX_TABLE_BYTES {
+        if !meta.is_file() {
+            // A FIFO would block until a writer comes, a device may never end.
+            return Err(io(
+                "not a regular file (a FIFO, a device or a socket); a PSD table is read from a file"
+                    .into(),
+            ));
+        }
+        if meta.len() > MAX_TABLE_BYTES {
             return Err(io(format!(
                 "{} bytes, more than a PSD table's limit of {MAX_TABLE_BYTES} bytes",
                 meta.len()
             )));
         }
-        // A pipe or a device is read up to the limit and no further (`/dev/zero` never ends).
+        // Read one byte past the limit and no further: a file that grows meanwhile stops too.
         let file = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
         let mut bytes = Vec::new();
         std::io::Read::read_to_end(&mut std::io::Read::take(file, MAX_TABLE_BYTES + 1), &mut bytes)
