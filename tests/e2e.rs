@@ -1,8 +1,9 @@
 //! End-to-end tests of the first vertical slice: ground → platform diagram → instrument →
 //! procedure → report, each against an independent reference (the linear analysis of the
 //! same diagram, the note's closed forms, the frequency-domain prediction with its computed
-//! statistical error); the scenario files' strict errors through the real binary; and batches
-//! (sweeps, resumption, shards) through the real binary.
+//! statistical error); the scenario files' strict errors through the real binary; batches
+//! (sweeps, resumption, shards) through the real binary; and the hardening corpus (bad
+//! invocations of every command, random argument mixes, interrupted runs).
 
 mod e2e {
     pub mod active_over_passive;
@@ -11,6 +12,7 @@ mod e2e {
     pub mod budget;
     pub mod drift_test;
     pub mod gyro_accel_servo;
+    pub mod hardening;
     pub mod mit_response;
     pub mod paper;
     pub mod passive_inertia;
