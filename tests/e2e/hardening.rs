@@ -174,9 +174,20 @@ pub struct Outcome {
     pub timed_out: bool,
 }
 
+/// The binary under test: this build's, or `PADSIM_CORPUS_BIN` for
+/// [`corpus_against_another_binary`].
+fn binary() -> PathBuf {
+    std::env::var_os("PADSIM_CORPUS_BIN").map_or_else(|| PathBuf::from(env!("CARGO_BIN_EXE_padsim")), PathBuf::from)
+}
+
 /// Run `padsim args` in `dir`, killed after `timeout`.
 pub fn padsim(dir: &Path, args: &[&str], timeout: Duration) -> Outcome {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_padsim"))
+    padsim_with(&binary(), dir, args, timeout)
+}
+
+/// [`padsim`] with the binary `bin`.
+pub fn padsim_with(bin: &Path, dir: &Path, args: &[&str], timeout: Duration) -> Outcome {
+    let mut child = Command::new(bin)
         .args(args)
         .current_dir(dir)
         .stdin(Stdio::null())
@@ -289,7 +300,12 @@ pub fn fixtures() -> &'static Path {
 
 /// Runs one case; `Err` says how it misbehaved.
 pub fn check_case(c: &Case) -> Result<(), String> {
-    let o = padsim(fixtures(), c.args, Duration::from_secs(30));
+    check_case_with(c, &binary())
+}
+
+/// [`check_case`] with the binary `bin`.
+pub fn check_case_with(c: &Case, bin: impl AsRef<Path>) -> Result<(), String> {
+    let o = padsim_with(bin.as_ref(), fixtures(), c.args, Duration::from_secs(30));
     let show = || format!("padsim {}: code {:?}\nstdout: {}\nstderr: {}", c.args.join(" "), o.code, o.stdout.chars().take(600).collect::<String>(), o.stderr);
     if o.timed_out {
         return Err(format!("hangs: {}", show()));
@@ -331,6 +347,36 @@ fn every_case_of_the_corpus_behaves() {
         handles.into_iter().flat_map(|h| h.join().unwrap()).collect()
     });
     assert!(failures.is_empty(), "{} of {} cases misbehave:\n{}", failures.len(), CORPUS.len(), failures.join("\n\n"));
+}
+
+/// The corpus's table for `docs/hardening.md`: per category, the cases and how many behave
+/// with `PADSIM_CORPUS_BIN` (another build, e.g. before this work) and with this build.
+/// `PADSIM_CORPUS_BIN=/path/to/old/padsim cargo test --release --test e2e corpus_against -- --ignored --nocapture`
+#[test]
+#[ignore = "compares with another binary, given by PADSIM_CORPUS_BIN"]
+fn corpus_against_another_binary() {
+    let Some(other) = std::env::var_os("PADSIM_CORPUS_BIN") else {
+        return;
+    };
+    let other_ok: Vec<bool> = CORPUS.iter().map(|c| check_case(c).is_ok()).collect();
+    let this = env!("CARGO_BIN_EXE_padsim");
+    let now_ok: Vec<bool> = CORPUS
+        .iter()
+        .map(|c| check_case_with(c, this).is_ok())
+        .collect();
+    eprintln!("| category | cases | behave with {} | behave now |", Path::new(&other).display());
+    eprintln!("|---|---|---|---|");
+    for cat in [Hang, WrongSuccess, UnclearMessage, WrongRefusal] {
+        let idx: Vec<usize> = (0..CORPUS.len()).filter(|&i| CORPUS[i].category == cat).collect();
+        let before = idx.iter().filter(|&&i| other_ok[i]).count();
+        let now = idx.iter().filter(|&&i| now_ok[i]).count();
+        eprintln!("| {cat:?} | {} | {before} | {now} |", idx.len());
+    }
+    for (c, ok) in CORPUS.iter().zip(&other_ok) {
+        if !ok {
+            eprintln!("before: padsim {}", c.args.join(" "));
+        }
+    }
 }
 
 #[test]
@@ -460,13 +506,18 @@ fn arg_mix() -> impl Strategy<Value = Vec<String>> {
         if c == "plot" {
             v.push("bode".into());
         }
+        // A scenario of 300 s (a random --duration-s is at most 1000 s): without a file, `run`
+        // would run the default scenario's simulated day, which is long, not a hang.
+        if matches!(c, "run" | "analyze" | "plot") {
+            v.push("short.toml".into());
+        }
         v.extend(opts.into_iter().flatten());
         v
     })
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, failure_persistence: None, ..ProptestConfig::default() })]
 
     /// Whatever the mix: no panic, no hang (60 s), an exit code of 0, 1 or 2, and a failure
     /// on one line.
