@@ -57,7 +57,9 @@ fn parse_float(text: &str, kind: FloatKind) -> Result<f64, String> {
         ));
     }
     if v == 0.0 {
-        return Err(format!("a zero {what}; expected a positive number of {unit}"));
+        return Err(format!(
+            "a zero {what}; expected a positive number of {unit}"
+        ));
     }
     Ok(v)
 }
@@ -85,13 +87,11 @@ fn harden_arg(a: clap::Arg) -> clap::Arg {
     if id == TypeId::of::<f64>() {
         let kind = float_kind(&long);
         a.value_parser(ValueParser::new(
-            clap::builder::StringValueParser::new()
-                .try_map(move |s: String| parse_float(&s, kind)),
+            clap::builder::StringValueParser::new().try_map(move |s: String| parse_float(&s, kind)),
         ))
     } else if id == TypeId::of::<u64>() {
         a.value_parser(ValueParser::new(
-            clap::builder::StringValueParser::new()
-                .try_map(|s: String| parse_unsigned::<u64>(&s)),
+            clap::builder::StringValueParser::new().try_map(|s: String| parse_unsigned::<u64>(&s)),
         ))
     } else if id == TypeId::of::<usize>() {
         a.value_parser(ValueParser::new(
@@ -145,12 +145,36 @@ mod tests {
         assert_eq!(parse_float("-10", FloatKind::Any), Ok(-10.0));
         let e = parse_float("-10", FloatKind::Duration).unwrap_err();
         assert!(e.starts_with("a negative duration"), "{e}");
-        assert!(parse_float("0", FloatKind::Frequency).unwrap_err().contains("zero frequency"));
-        assert!(parse_float("nan", FloatKind::Any).unwrap_err().contains("not a finite"));
-        assert!(parse_float("1e400", FloatKind::Duration).unwrap_err().contains("not a finite"));
-        assert!(parse_float("ten", FloatKind::Any).unwrap_err().contains("expected a number"));
+        assert!(
+            parse_float("0", FloatKind::Frequency)
+                .unwrap_err()
+                .contains("zero frequency")
+        );
+        assert!(
+            parse_float("nan", FloatKind::Any)
+                .unwrap_err()
+                .contains("not a finite")
+        );
+        assert!(
+            parse_float("1e400", FloatKind::Duration)
+                .unwrap_err()
+                .contains("not a finite")
+        );
+        assert!(
+            parse_float("ten", FloatKind::Any)
+                .unwrap_err()
+                .contains("expected a number")
+        );
         assert_eq!(parse_float("1e-3", FloatKind::Duration), Ok(1e-3));
-        assert!(parse_unsigned::<u64>("-1").unwrap_err().contains("negative"));
-        assert!(parse_unsigned::<u64>("1.5").unwrap_err().contains("not a whole"));
+        assert!(
+            parse_unsigned::<u64>("-1")
+                .unwrap_err()
+                .contains("negative")
+        );
+        assert!(
+            parse_unsigned::<u64>("1.5")
+                .unwrap_err()
+                .contains("not a whole")
+        );
     }
 }

@@ -196,7 +196,11 @@ fn open_nonblocking(path: &Path, meta: &std::fs::Metadata) -> std::io::Result<Bo
         use std::os::unix::fs::FileTypeExt;
         if meta.file_type().is_fifo() {
             use rustix::fs::{Mode, OFlags};
-            let fd = rustix::fs::open(path, OFlags::RDONLY | OFlags::NONBLOCK | OFlags::CLOEXEC, Mode::empty())?;
+            let fd = rustix::fs::open(
+                path,
+                OFlags::RDONLY | OFlags::NONBLOCK | OFlags::CLOEXEC,
+                Mode::empty(),
+            )?;
             let flags = rustix::fs::fcntl_getfl(&fd)?;
             rustix::fs::fcntl_setfl(&fd, flags & !OFlags::NONBLOCK)?;
             return Ok(Box::new(FifoReader {
@@ -260,9 +264,13 @@ impl SignalReader {
     /// # Errors
     /// The file cannot be opened, is a folder, or has no valid header.
     pub fn open(path: &Path, max_rows: Option<u64>) -> Result<Self> {
-        let meta = std::fs::metadata(path).with_context(|| format!("cannot open {}", path.display()))?;
+        let meta =
+            std::fs::metadata(path).with_context(|| format!("cannot open {}", path.display()))?;
         if meta.is_dir() {
-            bail!("{}: is a folder, expected a signal CSV file", path.display());
+            bail!(
+                "{}: is a folder, expected a signal CSV file",
+                path.display()
+            );
         }
         let file = open_nonblocking(path, &meta)
             .with_context(|| format!("cannot open {}", path.display()))?;
@@ -270,7 +278,11 @@ impl SignalReader {
             // A file that grows while it is read (a log being written) is read as it was.
             (Box::new(file.take(meta.len())), Some(meta.len()), None)
         } else {
-            (file, None, Some(max_rows.unwrap_or(DEFAULT_MAX_STREAM_ROWS)))
+            (
+                file,
+                None,
+                Some(max_rows.unwrap_or(DEFAULT_MAX_STREAM_ROWS)),
+            )
         };
         let mut r = SignalReader {
             input: BufReader::with_capacity(1 << 16, input),
@@ -328,9 +340,9 @@ impl SignalReader {
             self.line.clear();
             self.line_no += 1;
             let mut limited = (&mut self.input).take(MAX_LINE_BYTES as u64 + 1);
-            let n = limited
-                .read_until(b'\n', &mut self.line)
-                .with_context(|| format!("{}:{}: cannot read", self.path.display(), self.line_no))?;
+            let n = limited.read_until(b'\n', &mut self.line).with_context(|| {
+                format!("{}:{}: cannot read", self.path.display(), self.line_no)
+            })?;
             if n == 0 {
                 return Ok(None);
             }
@@ -460,7 +472,11 @@ impl SignalReader {
         for (c, rr) in (R_LO..=g.r_min).enumerate() {
             let h = half_unit(rr);
             for (k, (lo, hi)) in g.lo.iter_mut().zip(g.hi.iter_mut()).enumerate() {
-                let (x, x0) = if k == 1 { (f32_ulp, g.extra0) } else { (0.0, 0.0) };
+                let (x, x0) = if k == 1 {
+                    (f32_ulp, g.extra0)
+                } else {
+                    (0.0, 0.0)
+                };
                 let slack = h.max(x) + h.max(x0) + eps + g.eps0;
                 lo[c] = lo[c].max((y - slack) / i);
                 hi[c] = hi[c].min((y + slack) / i);
@@ -609,7 +625,10 @@ mod tests {
         let e = read_all(&scratch("gap.csv", text.as_bytes()))
             .unwrap_err()
             .to_string();
-        assert!(e.contains("gap.csv:52: time 0.17 breaks the uniform sampling"), "{e}");
+        assert!(
+            e.contains("gap.csv:52: time 0.17 breaks the uniform sampling"),
+            "{e}"
+        );
     }
 
     #[test]

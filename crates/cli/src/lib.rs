@@ -36,7 +36,6 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-
 pub mod analyze;
 pub mod args;
 pub mod batch;
@@ -70,11 +69,11 @@ pub struct Cli {
 impl Cli {
     /// The command line as padsim parses it: clap's, with every command's arguments under the
     /// rules of [`args::harden`].
-    pub fn command() -> clap::Command {
+    pub fn hardened() -> clap::Command {
         args::harden(<Cli as clap::CommandFactory>::command())
     }
 
-    /// Parse `argv` (the program name first) under [`Cli::command`].
+    /// Parse `argv` (the program name first) under [`Cli::hardened`].
     ///
     /// # Errors
     /// clap's error (a bad value, an unknown option; or a help request).
@@ -83,7 +82,7 @@ impl Cli {
         I: IntoIterator<Item = T>,
         T: Into<std::ffi::OsString> + Clone,
     {
-        let matches = Cli::command().try_get_matches_from(argv)?;
+        let matches = Cli::hardened().try_get_matches_from(argv)?;
         <Cli as clap::FromArgMatches>::from_arg_matches(&matches)
     }
 }

@@ -105,15 +105,15 @@ pub fn check(what: &str, e: &Estimate, limits: &Limits, allow_large: bool) -> Re
     };
     for (path, bytes) in &e.outputs {
         // Everything this command writes to the same file system counts against its space.
-        if let Some(free) = free_space(path) {
-            if *bytes > free {
-                bail!(
-                    "{what}: {} would take about {}{basis}, but its file system has {} free",
-                    path.display(),
-                    human_bytes(*bytes as f64),
-                    human_bytes(free as f64)
-                );
-            }
+        if let Some(free) = free_space(path)
+            && *bytes > free
+        {
+            bail!(
+                "{what}: {} would take about {}{basis}, but its file system has {} free",
+                path.display(),
+                human_bytes(*bytes as f64),
+                human_bytes(free as f64)
+            );
         }
     }
     if allow_large {
@@ -121,7 +121,11 @@ pub fn check(what: &str, e: &Estimate, limits: &Limits, allow_large: bool) -> Re
     }
     let total: u64 = e.outputs.iter().map(|(_, b)| *b).sum();
     if total > limits.output_bytes {
-        let names: Vec<String> = e.outputs.iter().map(|(p, _)| p.display().to_string()).collect();
+        let names: Vec<String> = e
+            .outputs
+            .iter()
+            .map(|(p, _)| p.display().to_string())
+            .collect();
         bail!(
             "{what}: {} would take about {}{basis}, more than the {} limit (--allow-large lifts it)",
             names.join(", "),
@@ -262,11 +266,7 @@ pub fn estimate(cmd: &Command) -> Option<(&'static str, Estimate)> {
             // One run per source: the six ground channels and a few disturbances per design.
             let per_design_runs = if a.simulate { 12.0 } else { 0.0 };
             let e = Estimate {
-                outputs: a
-                    .json
-                    .iter()
-                    .map(|p| (p.clone(), REPORT_BYTES))
-                    .collect(),
+                outputs: a.json.iter().map(|p| (p.clone(), REPORT_BYTES)).collect(),
                 memory_bytes: RUN_MEMORY * steps.len() as u64,
                 run_time_s: runs_time_s(&steps, per_design_runs),
                 basis: if a.simulate {
@@ -321,10 +321,7 @@ pub fn estimate(cmd: &Command) -> Option<(&'static str, Estimate)> {
                 ..Estimate::default()
             },
         )),
-        Command::Validate(_)
-        | Command::Dump(_)
-        | Command::ListPsds
-        | Command::List { .. } => None,
+        Command::Validate(_) | Command::Dump(_) | Command::ListPsds | Command::List { .. } => None,
     }
 }
 
@@ -364,21 +361,30 @@ mod tests {
             basis: "2.0e8 rows".into(),
             ..Estimate::default()
         };
-        let m = check("padsim synth", &e, &LIMITS, false).unwrap_err().to_string();
-        assert!(m.contains("x.csv would take about 5.4 GB (2.0e8 rows)"), "{m}");
+        let m = check("padsim synth", &e, &LIMITS, false)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            m.contains("x.csv would take about 5.4 GB (2.0e8 rows)"),
+            "{m}"
+        );
         assert!(m.contains("--allow-large"), "{m}");
         check("padsim synth", &e, &LIMITS, true).unwrap();
         let huge = Estimate {
             outputs: vec![(PathBuf::from("x.csv"), u64::MAX / 2)],
             ..Estimate::default()
         };
-        let m = check("padsim synth", &huge, &LIMITS, true).unwrap_err().to_string();
+        let m = check("padsim synth", &huge, &LIMITS, true)
+            .unwrap_err()
+            .to_string();
         assert!(m.contains("free"), "{m}");
         let slow = Estimate {
             run_time_s: 1e9,
             ..Estimate::default()
         };
-        let m = check("padsim run", &slow, &LIMITS, false).unwrap_err().to_string();
+        let m = check("padsim run", &slow, &LIMITS, false)
+            .unwrap_err()
+            .to_string();
         assert!(m.contains("about 32 years"), "{m}");
     }
 

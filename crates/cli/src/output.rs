@@ -100,7 +100,10 @@ impl AtomicFile {
     pub fn commit(mut self) -> Result<()> {
         let out = self.out.take().expect("an uncommitted file has a writer");
         let what = || format!("cannot write {} (disk full?)", self.path.display());
-        let file = out.into_inner().map_err(|e| e.into_error()).with_context(what)?;
+        let file = out
+            .into_inner()
+            .map_err(|e| e.into_error())
+            .with_context(what)?;
         file.sync_all().with_context(what)?;
         drop(file);
         std::fs::rename(&self.tmp, &self.path)

@@ -64,7 +64,10 @@ const MAX_SCALED_LOG2: i32 = 400;
 pub fn estimate(a: &PsdArgs) -> Option<Estimate> {
     let meta = std::fs::metadata(&a.file).ok()?;
     let (bytes, basis) = if meta.is_file() {
-        (meta.len() as f64, format!("reading {}", crate::limits::human_bytes(meta.len() as f64)))
+        (
+            meta.len() as f64,
+            format!("reading {}", crate::limits::human_bytes(meta.len() as f64)),
+        )
     } else {
         (
             a.max_rows as f64 * 30.0,
@@ -208,7 +211,9 @@ pub fn run(a: PsdArgs) -> Result<()> {
                         mu.dimension.describe(),
                         mu.unit.symbol,
                         if a.compare_unit.is_none()
-                            && a.compare.as_deref().is_some_and(|c| padsim_spectra::builtin(c).is_none())
+                            && a.compare
+                                .as_deref()
+                                .is_some_and(|c| padsim_spectra::builtin(c).is_none())
                         {
                             " (a table's unit is given by --compare-unit)"
                         } else {
@@ -229,7 +234,10 @@ pub fn run(a: PsdArgs) -> Result<()> {
             ),
         };
         if let (Some(why), Some(_)) = (&not_compared, a.column) {
-            bail!("--compare {}: {why}", a.compare.as_deref().unwrap_or_default());
+            bail!(
+                "--compare {}: {why}",
+                a.compare.as_deref().unwrap_or_default()
+            );
         }
         plans.push(ColumnPlan {
             index: c,
@@ -242,7 +250,10 @@ pub fn run(a: PsdArgs) -> Result<()> {
         });
     }
     if model.is_some() && !plans.iter().any(|p| p.compare) {
-        let why: Vec<String> = plans.iter().filter_map(|p| p.not_compared.clone()).collect();
+        let why: Vec<String> = plans
+            .iter()
+            .filter_map(|p| p.not_compared.clone())
+            .collect();
         bail!(
             "--compare {}: no column of {file} can be compared: {}",
             a.compare.as_deref().unwrap_or_default(),
@@ -257,14 +268,18 @@ pub fn run(a: PsdArgs) -> Result<()> {
         .context("cannot set up the PSD estimator")?;
     let mut bufs = vec![Vec::with_capacity(BLOCK); plans.len()];
     let flush = |plans: &mut [ColumnPlan],
-                     bufs: &mut [Vec<f64>],
-                     accs: &mut [LogPsdAccumulator],
-                     line: u64|
+                 bufs: &mut [Vec<f64>],
+                 accs: &mut [LogPsdAccumulator],
+                 line: u64|
      -> Result<()> {
         for ((p, b), acc) in plans.iter_mut().zip(bufs.iter_mut()).zip(accs.iter_mut()) {
             let k = *p.log2_scale.get_or_insert_with(|| {
                 let max = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                if max > 0.0 { max.log2().ceil() as i32 } else { 0 }
+                if max > 0.0 {
+                    max.log2().ceil() as i32
+                } else {
+                    0
+                }
             });
             let s = 2f64.powi(-k);
             for v in b.iter_mut() {
@@ -381,8 +396,7 @@ pub fn run(a: PsdArgs) -> Result<()> {
                             "  no power in this band: no ratio",
                         )
                     } else {
-                        let db = 10.0 * est.log10()
-                            + 20.0 * k as f64 * std::f64::consts::LOG10_2
+                        let db = 10.0 * est.log10() + 20.0 * k as f64 * std::f64::consts::LOG10_2
                             - 10.0 * mdl.log10();
                         (format!("{mdl:>13.4e}"), format!("{db:.2}"), "")
                     };

@@ -141,8 +141,15 @@ pub fn synthesis_error_db(synth: &ChannelSynth) -> Option<(f64, f64, f64)> {
     let opts = synth.options();
     let psd = synth.psd();
     let bands = third_decade_bands(2.0 * opts.f_min_hz, 0.45 * synth.rate_hz());
-    let target: Vec<f64> = bands.iter().map(|&(f1, f2)| psd.band_integral(f1, f2)).collect();
-    let peak = target.iter().cloned().filter(|t| t.is_finite()).fold(0.0, f64::max);
+    let target: Vec<f64> = bands
+        .iter()
+        .map(|&(f1, f2)| psd.band_integral(f1, f2))
+        .collect();
+    let peak = target
+        .iter()
+        .cloned()
+        .filter(|t| t.is_finite())
+        .fold(0.0, f64::max);
     let mut worst: Option<(f64, f64, f64)> = None;
     for (&(f1, f2), &t) in bands.iter().zip(&target) {
         if !(t.is_finite() && t > 0.0 && t >= 1e-6 * peak) {
@@ -182,7 +189,7 @@ fn realised_mean_square(synth: &ChannelSynth) -> f64 {
 
 fn check_accuracy(synth: &ChannelSynth, what: &str, a: &SynthArgs) -> Result<()> {
     if let Some((db, f1, f2)) = synthesis_error_db(synth)
-        && !(db.abs() <= a.max_error_db)
+        && (db.is_nan() || db.abs() > a.max_error_db)
     {
         bail!(
             "{what} at --rate-hz {} cannot be synthesised accurately: the realised PSD is {} dB \
@@ -238,13 +245,20 @@ fn mean_square_text(x: f64) -> String {
 
 /// Run `padsim synth`.
 pub fn run(a: SynthArgs) -> Result<()> {
-    for (name, v) in [("duration-s", a.duration_s), ("rate-hz", a.rate_hz), ("f-min-hz", a.f_min_hz)] {
+    for (name, v) in [
+        ("duration-s", a.duration_s),
+        ("rate-hz", a.rate_hz),
+        ("f-min-hz", a.f_min_hz),
+    ] {
         if !(v.is_finite() && v > 0.0) {
             bail!("--{name} {v}: expected a positive finite number");
         }
     }
     if !(a.max_error_db.is_finite() && a.max_error_db > 0.0) {
-        bail!("--max-error-db {}: expected a positive number of dB", a.max_error_db);
+        bail!(
+            "--max-error-db {}: expected a positive number of dB",
+            a.max_error_db
+        );
     }
     if a.f_min_hz >= 0.5 * a.rate_hz {
         bail!(

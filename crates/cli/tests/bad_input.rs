@@ -2,7 +2,6 @@
 
 use std::path::PathBuf;
 
-use clap::Parser;
 use padsim_cli::{Cli, dispatch, one_line};
 
 fn tmp(name: &str) -> PathBuf {
@@ -13,8 +12,11 @@ fn tmp(name: &str) -> PathBuf {
 
 /// Runs `padsim <args>` through the library and returns the one-line error it must give.
 fn error_of(args: &[&str]) -> String {
-    let cli = Cli::try_parse_from(std::iter::once("padsim").chain(args.iter().copied()))
-        .unwrap_or_else(|e| panic!("arguments {args:?} should parse: {e}"));
+    let cli = match Cli::try_parse_args(std::iter::once("padsim").chain(args.iter().copied())) {
+        Ok(cli) => cli,
+        // A bad value of an option is refused by the parser, on one line.
+        Err(e) => return padsim_cli::args::one_line_clap_error(&e).expect("an error"),
+    };
     let err = dispatch(cli).expect_err("the command should fail");
     let line = one_line(&err);
     assert!(!line.contains('\n'), "error is not one line: {line}");
@@ -137,7 +139,7 @@ fn unknown_site_is_named() {
 #[test]
 fn synth_then_psd_round_trip_and_bad_signal_files() {
     let out = tmp("round.csv");
-    let cli = Cli::try_parse_from([
+    let cli = Cli::try_parse_args([
         "padsim",
         "synth",
         "--site",
@@ -160,7 +162,7 @@ fn synth_then_psd_round_trip_and_bad_signal_files() {
         "time_s,accel_x[m/s^2],accel_y[m/s^2],accel_z[m/s^2],tilt_x[rad],tilt_y[rad],azimuth_z[rad]"
     );
     assert_eq!(lines.count(), 1000);
-    let cli = Cli::try_parse_from([
+    let cli = Cli::try_parse_args([
         "padsim",
         "psd",
         out.to_str().unwrap(),

@@ -73,8 +73,11 @@ impl TablePsd {
         // Read one byte past the limit and no further: a file that grows meanwhile stops too.
         let file = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
         let mut bytes = Vec::new();
-        std::io::Read::read_to_end(&mut std::io::Read::take(file, MAX_TABLE_BYTES + 1), &mut bytes)
-            .map_err(|e| io(e.to_string()))?;
+        std::io::Read::read_to_end(
+            &mut std::io::Read::take(file, MAX_TABLE_BYTES + 1),
+            &mut bytes,
+        )
+        .map_err(|e| io(e.to_string()))?;
         if bytes.len() as u64 > MAX_TABLE_BYTES {
             return Err(io(format!(
                 "more than a PSD table's limit of {MAX_TABLE_BYTES} bytes (not a table?)"
