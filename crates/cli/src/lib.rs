@@ -36,6 +36,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+pub mod agreement;
 pub mod analyze;
 pub mod args;
 pub mod batch;
