@@ -1,3 +1,50 @@
+//! Whether a run agrees with its own prediction: a time-domain metric more than
+//! [`AGREEMENT_Z`] standard errors from its frequency-domain prediction says so, so that a run
+//! whose step passed the checks but whose result departs from what the same diagram predicts
+//! does not exit 0 silently.
+//!
+//! [`disagreements`] gives one line per such metric, for `padsim run` and `padsim batch` to
+//! print as `warning:` lines after their tables.
+
+use padsim_testbench::RunReport;
+
+use crate::output::fmt_sig;
+
+/// How many standard errors a metric may depart from its prediction (5: a chance of about
+/// 6e-7 for a Gaussian estimate).
+pub const AGREEMENT_Z: f64 = 5.0;
+
+/// One line per metric of `reports` whose `|z| > AGREEMENT_Z`, naming the design, the metric,
+/// both values and z.
+pub fn disagreements(reports: &[RunReport]) -> Vec<String> {
+    let mut out = Vec::new();
+    for r in reports {
+        for m in &r.metrics {
+            let (Some(p), Some(z)) = (m.predicted, m.z_score()) else {
+                continue;
+            };
+            if z.abs() > AGREEMENT_Z || !z.is_finite() {
+                out.push(format!(
+                    "design `{}`, {}: simulated {} {} is {} standard errors from its prediction \
+                     {} (more than {AGREEMENT_Z}): check run.step_s, run.duration_s and the \
+                     design's linearity",
+                    r.metadata.design,
+                    m.name,
+                    fmt_sig(m.simulated, 4),
+                    m.unit,
+                    if z.is_finite() {
+                        format!("{z:+.1}")
+                    } else {
+                        "infinitely many".into()
+                    },
+                    fmt_sig(p, 4)
+                ));
+            }
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
