@@ -497,6 +497,18 @@ pub const CORPUS: &[Case] = &[
     ),
     case(
         UnclearMessage,
+        &["run", "short.toml", "--duration-s", "1"],
+        1,
+        "--duration-s 1 (sets run.duration_s): short.toml",
+    ),
+    case(
+        UnclearMessage,
+        &["analyze", "short.toml", "--duration-s", "50"],
+        1,
+        "--duration-s 50 (sets run.duration_s)",
+    ),
+    case(
+        UnclearMessage,
         &["analyze", "--duration-s", "-10"],
         2,
         "a negative duration",

@@ -188,11 +188,20 @@ pub fn main() -> ExitCode {
 pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
     limits::preflight(&cli.command, cli.allow_large)?;
     match cli.command {
-        Command::Run(a) => run::run(a),
+        Command::Run(a) => {
+            let d = a.duration_s;
+            duration_context(run::run(a), d)
+        }
         Command::Batch(a) => batch::run(a),
         Command::Merge(a) => merge::run(a),
-        Command::Analyze(a) => analyze::run(a),
-        Command::Plot(a) => plot::run(a),
+        Command::Analyze(a) => {
+            let d = a.duration_s;
+            duration_context(analyze::run(a), d)
+        }
+        Command::Plot(a) => {
+            let d = a.duration_s;
+            duration_context(plot::run(a), d)
+        }
         Command::Paper(a) => paper::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Psd(a) => psd::run(a),
@@ -216,6 +225,17 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
             list_psds();
             Ok(())
         }
+    }
+}
+
+/// An error about `run.duration_s` when `--duration-s` set it names the option typed:
+/// `--duration-s 1 (sets run.duration_s): …`.
+fn duration_context(r: anyhow::Result<()>, duration_s: Option<f64>) -> anyhow::Result<()> {
+    match (r, duration_s) {
+        (Err(e), Some(d)) if format!("{e:#}").contains("run.duration_s") => Err(e.context(
+            format!("--duration-s {} (sets run.duration_s)", output::fmt_sig(d, 6)),
+        )),
+        (r, _) => r,
     }
 }
 
