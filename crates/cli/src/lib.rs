@@ -232,9 +232,12 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
 /// `--duration-s 1 (sets run.duration_s): …`.
 fn duration_context(r: anyhow::Result<()>, duration_s: Option<f64>) -> anyhow::Result<()> {
     match (r, duration_s) {
-        (Err(e), Some(d)) if format!("{e:#}").contains("run.duration_s") => Err(e.context(
-            format!("--duration-s {} (sets run.duration_s)", output::fmt_sig(d, 6)),
-        )),
+        (Err(e), Some(d)) if format!("{e:#}").contains("run.duration_s") => {
+            Err(e.context(format!(
+                "--duration-s {} (sets run.duration_s)",
+                output::fmt_sig(d, 6)
+            )))
+        }
         (r, _) => r,
     }
 }
