@@ -1139,7 +1139,9 @@ pub fn fixtures() -> &'static Path {
         let smoke = std::fs::read_to_string(root().join("scenarios/smoke.toml")).unwrap();
         w(
             "short.toml",
-            &smoke.replace("duration_s = 1200.0", "duration_s = 300.0"),
+            &smoke
+                .replace("duration_s = 1200.0", "duration_s = 900.0")
+                .replace("warmup_s = 100.0", "warmup_s = 300.0"),
         );
         w(
             "coarse.toml",
@@ -1465,7 +1467,7 @@ fn arg_mix() -> impl Strategy<Value = Vec<String>> {
         if c == "plot" {
             v.push("bode".into());
         }
-        // A scenario of 300 s (a random --duration-s is at most 1000 s): without a file, `run`
+        // A scenario of 900 s (a random --duration-s is at most 1000 s): without a file, `run`
         // would run the default scenario's simulated day, which is long, not a hang.
         if matches!(c, "run" | "analyze" | "plot") {
             v.push("short.toml".into());
