@@ -11,6 +11,8 @@ use padsim_testbench::{Budget, RunSpec};
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::output::fmt_sig;
+
 /// Arguments of `padsim analyze`.
 #[derive(Debug, Args)]
 pub struct AnalyzeArgs {
@@ -130,8 +132,11 @@ fn print_budgets(budgets: &[Budget], simulated: &[SimulatedShare]) {
         println!("\n== {}: noise budget (frequency domain)", b.design);
         for m in &b.metrics {
             println!(
-                "\n{} = {:.4} {} predicted (shares' rss {:.4})",
-                m.metric, m.predicted, m.unit, m.shares_rss
+                "\n{} = {} {} predicted (shares' rss {})",
+                m.metric,
+                fmt_sig(m.predicted, 5),
+                m.unit,
+                fmt_sig(m.shares_rss, 5)
             );
             print!("  {:<22} {:>12} {:>7}", "source", "share", "%ms");
             if !simulated.is_empty() {
@@ -143,21 +148,25 @@ fn print_budgets(budgets: &[Budget], simulated: &[SimulatedShare]) {
             println!();
             for s in m.shares.iter().filter(|s| s.fraction >= 1e-6) {
                 print!(
-                    "  {:<22} {:>12.4} {:>7.2}",
+                    "  {:<22} {:>12} {:>7.2}",
                     s.source,
-                    s.value,
+                    fmt_sig(s.value, 5),
                     100.0 * s.fraction
                 );
                 if !simulated.is_empty() {
                     match simulated.iter().find(|x| {
                         x.design == b.design && x.source == s.source && x.metric == m.metric
                     }) {
-                        Some(x) => print!(" {:>12.4} ± {:<7.4}", x.simulated, x.std_error),
+                        Some(x) => print!(
+                            " {:>12} ± {:<7}",
+                            fmt_sig(x.simulated, 5),
+                            fmt_sig(x.std_error, 3)
+                        ),
                         None => print!(" {:>22}", "-"),
                     }
                 }
                 for v in &s.bands {
-                    print!(" {v:>9.3}");
+                    print!(" {:>9}", fmt_sig(*v, 4));
                 }
                 println!();
             }

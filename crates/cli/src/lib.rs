@@ -286,7 +286,13 @@ fn list_psds() {
     }
 }
 
-/// A progress bar on stderr for `total` units of work (hidden when stderr is not a terminal).
+/// How often a command whose stderr is not a terminal prints its one-line progress.
+pub const PROGRESS_LINE_INTERVAL: std::time::Duration = std::time::Duration::from_secs(30);
+
+/// A progress bar on stderr for `total` units of work. On a terminal, a bar with the ETA; when
+/// stderr is not a terminal (a log, a batch job), one line every [`PROGRESS_LINE_INTERVAL`]:
+/// `simulating: 42 % (3.6e6 of 8.6e6), 1.2e5 per s, about 31 s left`, until the bar is
+/// finished or dropped.
 pub fn progress_bar(total: u64, what: &str) -> indicatif::ProgressBar {
     let bar = indicatif::ProgressBar::new(total);
     bar.set_style(
@@ -295,5 +301,33 @@ pub fn progress_bar(total: u64, what: &str) -> indicatif::ProgressBar {
             .progress_chars("=> "),
     );
     bar.set_message(what.to_string());
+    if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        let weak = bar.downgrade();
+        let started = std::time::Instant::now();
+        std::thread::spawn(move || {
+            loop {
+                std::thread::sleep(PROGRESS_LINE_INTERVAL);
+                let Some(b) = weak.upgrade() else { return };
+                if b.is_finished() {
+                    return;
+                }
+                let (pos, len) = (b.position(), b.length().unwrap_or(0).max(1));
+                let rate = pos as f64 / started.elapsed().as_secs_f64().max(1e-9);
+                let left = if rate > 0.0 {
+                    limits::human_duration((len.saturating_sub(pos)) as f64 / rate)
+                } else {
+                    "unknown time".into()
+                };
+                eprintln!(
+                    "{}: {:.0} % ({} of {}), {} per s, about {left} left",
+                    b.message(),
+                    100.0 * pos as f64 / len as f64,
+                    output::fmt_sig(pos as f64, 3),
+                    output::fmt_sig(len as f64, 3),
+                    output::fmt_sig(rate, 3)
+                );
+            }
+        });
+    }
     bar
 }
