@@ -1582,17 +1582,16 @@ fn an_interrupted_run_keeps_its_previous_report() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(Duration::from_millis(700));
+    // The signal comes once the run has started (its first line), inside testbench.
+    let mut stderr = std::io::BufReader::new(child.stderr.take().unwrap());
+    let mut err = String::new();
+    std::io::BufRead::read_line(&mut stderr, &mut err).unwrap();
+    assert!(err.starts_with("running"), "{err}");
+    std::thread::sleep(Duration::from_millis(300));
     let _ = Command::new("kill")
         .args(["-TERM", &child.id().to_string()])
         .status();
-    let mut err = String::new();
-    child
-        .stderr
-        .take()
-        .unwrap()
-        .read_to_string(&mut err)
-        .unwrap();
+    stderr.read_to_string(&mut err).unwrap();
     let status = child.wait().unwrap();
     assert_eq!(status.code(), Some(143), "{err}");
     assert!(
