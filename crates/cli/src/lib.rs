@@ -162,8 +162,9 @@ pub fn main() -> ExitCode {
                 return ExitCode::from(2);
             }
             None => {
+                // Help and version (0); help shown for a missing command (2).
                 let _ = e.print();
-                return ExitCode::SUCCESS;
+                return ExitCode::from(e.exit_code().clamp(0, 255) as u8);
             }
         },
     };
