@@ -5,6 +5,14 @@
 //! Every error reaches [`main`] once, which prints it on one line (`error: …`) and returns a
 //! non-zero exit code; nothing here panics on bad input.
 //!
+//! Rules every command follows, whatever it is (`docs/hardening.md`): its arguments pass the
+//! checks of [`args::harden`] (negative numbers are values; floats finite, durations and
+//! frequencies positive; errors on one line, exit code 2); before any work its cost is
+//! estimated and refused beyond the free space or [`limits::LIMITS`] ([`limits::preflight`],
+//! `--allow-large` lifts the limits); every output is written whole or not at all
+//! ([`output::AtomicFile`]); SIGINT/SIGTERM stop it promptly, say what was not written and exit
+//! with 128 + the signal ([`interrupt`]).
+//!
 //! Commands:
 //! - `padsim run`: the main job — a platform design on a site with an instrument under test,
 //!   reduced by a test procedure ([`run`]).
@@ -28,10 +36,14 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+pub mod agreement;
 pub mod analyze;
+pub mod args;
 pub mod batch;
 pub mod csv;
 pub mod dump;
+pub mod interrupt;
+pub mod limits;
 pub mod merge;
 pub mod output;
 pub mod paper;
@@ -46,9 +58,34 @@ pub mod validate;
 #[derive(Debug, Parser)]
 #[command(name = "padsim", version, long_about = None)]
 pub struct Cli {
+    /// Lift the documented limits on a command's output size (4 GiB), memory (4 GiB) and
+    /// estimated run time (2 h); the free space of the output's file system still applies.
+    #[arg(long, global = true)]
+    pub allow_large: bool,
     /// The command to run.
     #[command(subcommand)]
     pub command: Command,
+}
+
+impl Cli {
+    /// The command line as padsim parses it: clap's, with every command's arguments under the
+    /// rules of [`args::harden`].
+    pub fn hardened() -> clap::Command {
+        args::harden(<Cli as clap::CommandFactory>::command())
+    }
+
+    /// Parse `argv` (the program name first) under [`Cli::hardened`].
+    ///
+    /// # Errors
+    /// clap's error (a bad value, an unknown option; or a help request).
+    pub fn try_parse_args<I, T>(argv: I) -> Result<Cli, clap::Error>
+    where
+        I: IntoIterator<Item = T>,
+        T: Into<std::ffi::OsString> + Clone,
+    {
+        let matches = Cli::hardened().try_get_matches_from(argv)?;
+        <Cli as clap::FromArgMatches>::from_arg_matches(&matches)
+    }
 }
 
 /// The commands.
@@ -110,12 +147,36 @@ pub enum ListWhat {
     Psds,
 }
 
-/// Parse the process arguments, run the command, print any error on one line.
+/// Parse the process arguments, run the command, print any error on one line. Exit codes: 0
+/// done, 1 refused or failed, 2 bad arguments, 128 + N stopped by signal N.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    if let Err(e) = interrupt::install() {
+        eprintln!("error: cannot install the SIGINT/SIGTERM handlers: {e}");
+        return ExitCode::FAILURE;
+    }
+    let cli = match Cli::try_parse_args(std::env::args_os()) {
+        Ok(cli) => cli,
+        Err(e) => match args::one_line_clap_error(&e) {
+            Some(line) => {
+                eprintln!("{line}");
+                return ExitCode::from(2);
+            }
+            None => {
+                // Help and version (0); help shown for a missing command (2).
+                let _ = e.print();
+                return ExitCode::from(e.exit_code().clamp(0, 255) as u8);
+            }
+        },
+    };
     match dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
+            if let Some(i) = e.downcast_ref::<interrupt::Interrupted>() {
+                interrupt::exit_now(i.signal);
+            }
+            if let Err(i) = interrupt::check() {
+                interrupt::exit_now(i.signal);
+            }
             if e.downcast_ref::<Reported>().is_none() {
                 eprintln!("error: {}", one_line(&e));
             }
@@ -124,14 +185,24 @@ pub fn main() -> ExitCode {
     }
 }
 
-/// Run one parsed command.
+/// Run one parsed command, after its [`limits::preflight`].
 pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
+    limits::preflight(&cli.command, cli.allow_large)?;
     match cli.command {
-        Command::Run(a) => run::run(a),
+        Command::Run(a) => {
+            let d = a.duration_s;
+            duration_context(run::run(a), d)
+        }
         Command::Batch(a) => batch::run(a),
         Command::Merge(a) => merge::run(a),
-        Command::Analyze(a) => analyze::run(a),
-        Command::Plot(a) => plot::run(a),
+        Command::Analyze(a) => {
+            let d = a.duration_s;
+            duration_context(analyze::run(a), d)
+        }
+        Command::Plot(a) => {
+            let d = a.duration_s;
+            duration_context(plot::run(a), d)
+        }
         Command::Paper(a) => paper::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Psd(a) => psd::run(a),
@@ -155,6 +226,20 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
             list_psds();
             Ok(())
         }
+    }
+}
+
+/// An error about `run.duration_s` when `--duration-s` set it names the option typed:
+/// `--duration-s 1 (sets run.duration_s): …`.
+fn duration_context(r: anyhow::Result<()>, duration_s: Option<f64>) -> anyhow::Result<()> {
+    match (r, duration_s) {
+        (Err(e), Some(d)) if format!("{e:#}").contains("run.duration_s") => {
+            Err(e.context(format!(
+                "--duration-s {} (sets run.duration_s)",
+                output::fmt_sig(d, 6)
+            )))
+        }
+        (r, _) => r,
     }
 }
 
@@ -202,7 +287,13 @@ fn list_psds() {
     }
 }
 
-/// A progress bar on stderr for `total` units of work (hidden when stderr is not a terminal).
+/// How often a command whose stderr is not a terminal prints its one-line progress.
+pub const PROGRESS_LINE_INTERVAL: std::time::Duration = std::time::Duration::from_secs(30);
+
+/// A progress bar on stderr for `total` units of work. On a terminal, a bar with the ETA; when
+/// stderr is not a terminal (a log, a batch job), one line every [`PROGRESS_LINE_INTERVAL`]:
+/// `simulating: 42 % (3.6e6 of 8.6e6), 1.2e5 per s, about 31 s left`, until the bar is
+/// finished or dropped.
 pub fn progress_bar(total: u64, what: &str) -> indicatif::ProgressBar {
     let bar = indicatif::ProgressBar::new(total);
     bar.set_style(
@@ -211,5 +302,33 @@ pub fn progress_bar(total: u64, what: &str) -> indicatif::ProgressBar {
             .progress_chars("=> "),
     );
     bar.set_message(what.to_string());
+    if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        let weak = bar.downgrade();
+        let started = std::time::Instant::now();
+        std::thread::spawn(move || {
+            loop {
+                std::thread::sleep(PROGRESS_LINE_INTERVAL);
+                let Some(b) = weak.upgrade() else { return };
+                if b.is_finished() {
+                    return;
+                }
+                let (pos, len) = (b.position(), b.length().unwrap_or(0).max(1));
+                let rate = pos as f64 / started.elapsed().as_secs_f64().max(1e-9);
+                let left = if rate > 0.0 {
+                    limits::human_duration((len.saturating_sub(pos)) as f64 / rate)
+                } else {
+                    "unknown time".into()
+                };
+                eprintln!(
+                    "{}: {:.0} % ({} of {}), {} per s, about {left} left",
+                    b.message(),
+                    100.0 * pos as f64 / len as f64,
+                    output::fmt_sig(pos as f64, 3),
+                    output::fmt_sig(len as f64, 3),
+                    output::fmt_sig(rate, 3)
+                );
+            }
+        });
+    }
     bar
 }

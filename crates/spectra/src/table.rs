@@ -40,14 +40,54 @@ fn table_err(origin: &str, line: usize, message: String) -> SpectraError {
     }
 }
 
+/// The largest PSD table file read (4 MiB, some 100 000 rows): a larger file is refused, as is
+/// anything that is not a regular file (a FIFO blocks, `/dev/zero` never ends).
+pub const MAX_TABLE_BYTES: u64 = 4 << 20;
+
 impl TablePsd {
-    /// Reads a table from a file; the file name is the model's name and appears in every error.
+    /// Reads a table from a file (at most [`MAX_TABLE_BYTES`]); the file name is the model's name and appears in every error.
     pub fn from_csv_path(path: impl AsRef<Path>, unit: SignalUnit) -> Result<Self, SpectraError> {
         let path = path.as_ref();
         let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| SpectraError::Io {
+        let io = |message: String| SpectraError::Io {
             path: origin.clone(),
-            message: e.to_string(),
+            message,
+        };
+        let meta = std::fs::metadata(path).map_err(|e| io(e.to_string()))?;
+        if meta.is_dir() {
+            return Err(io("is a folder, expected a PSD table file".into()));
+        }
+        if !meta.is_file() {
+            // A FIFO would block until a writer comes, a device may never end.
+            return Err(io(
+                "not a regular file (a FIFO, a device or a socket); a PSD table is read from a file"
+                    .into(),
+            ));
+        }
+        if meta.len() > MAX_TABLE_BYTES {
+            return Err(io(format!(
+                "{} bytes, more than a PSD table's limit of {MAX_TABLE_BYTES} bytes",
+                meta.len()
+            )));
+        }
+        // Read one byte past the limit and no further: a file that grows meanwhile stops too.
+        let file = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
+        let mut bytes = Vec::new();
+        std::io::Read::read_to_end(
+            &mut std::io::Read::take(file, MAX_TABLE_BYTES + 1),
+            &mut bytes,
+        )
+        .map_err(|e| io(e.to_string()))?;
+        if bytes.len() as u64 > MAX_TABLE_BYTES {
+            return Err(io(format!(
+                "more than a PSD table's limit of {MAX_TABLE_BYTES} bytes (not a table?)"
+            )));
+        }
+        let text = String::from_utf8(bytes).map_err(|e| {
+            io(format!(
+                "not UTF-8 text (byte {} is invalid): not a PSD table",
+                e.utf8_error().valid_up_to()
+            ))
         })?;
         Self::from_csv_str(&text, &origin, unit)
     }
