@@ -1,4 +1,5 @@
-//! Streaming statistics: constant memory whatever the run length.
+//! Streaming statistics: constant memory whatever the run length; and the normal distribution
+//! the tests of those statistics need ([`erfc`], [`normal_two_sided_quantile`]).
 
 /// Running mean, variance (about the running mean) and extremes of a scalar signal, updated one
 /// sample at a time with Welford's algorithm (numerically stable; no storage growing with the
@@ -200,5 +201,77 @@ fn spread_of_mean(m: &RunningMoments) -> f64 {
         f64::NAN
     } else {
         (m.variance() * n / (n - 1.0) / n).sqrt()
+    }
+}
+
+/// The complementary error function (W. J. Cody's rational approximations via the
+/// Numerical Recipes `erfcc` form; relative error < 1.2e-7 everywhere).
+pub fn erfc(x: f64) -> f64 {
+    let z = x.abs();
+    let t = 1.0 / (1.0 + 0.5 * z);
+    let r = t
+        * (-z * z - 1.265_512_23
+            + t * (1.000_023_68
+                + t * (0.374_091_96
+                    + t * (0.096_784_18
+                        + t * (-0.186_288_06
+                            + t * (0.278_868_07
+                                + t * (-1.135_203_98
+                                    + t * (1.488_515_87
+                                        + t * (-0.822_152_23 + t * 0.170_872_77)))))))))
+            .exp();
+    if x >= 0.0 { r } else { 2.0 - r }
+}
+
+/// The `k` with `P(|Z| > k) = p` for a standard normal `Z` (`erfc(k/√2) = p`), `p` in (0, 1):
+/// 1.960 for 0.05, 3.891 for 1e-4. By bisection on [`erfc`] (its 1.2e-7 relative error moves
+/// `k` by less than 1e-7).
+pub fn normal_two_sided_quantile(p: f64) -> f64 {
+    assert!(p > 0.0 && p < 1.0, "a probability in (0, 1), got {p}");
+    let (mut lo, mut hi) = (0.0f64, 40.0f64);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if erfc(mid / std::f64::consts::SQRT_2) > p {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[cfg(test)]
+mod normal_tests {
+    use super::*;
+
+    #[test]
+    fn erfc_matches_known_values() {
+        for (x, want) in [
+            (0.0, 1.0),
+            (0.5, 0.479_500_122),
+            (1.0, 0.157_299_207),
+            (2.0, 0.004_677_735),
+            (-1.0, 1.842_700_793),
+        ] {
+            assert!(
+                (erfc(x) - want).abs() < 2e-7 * want.max(1e-3),
+                "{x}: {}",
+                erfc(x)
+            );
+        }
+    }
+
+    #[test]
+    fn two_sided_quantiles_match_the_tables() {
+        // Φ⁻¹(1 − p/2) from the standard tables (Abramowitz & Stegun 26.2).
+        for (p, want) in [
+            (0.05, 1.959_964),
+            (0.01, 2.575_829),
+            (1e-4, 3.890_592),
+            (1e-6, 4.891_638),
+        ] {
+            let k = normal_two_sided_quantile(p);
+            assert!((k - want).abs() < 2e-6 * want, "{p}: {k} vs {want}");
+        }
     }
 }

@@ -5,6 +5,9 @@ use serde::{Deserialize, Serialize};
 use crate::PlatformError;
 use crate::stage::{DesignDef, Motion, PlatformBuild};
 
+/// The registry name (the reference every other design is compared with).
+pub const NAME: &str = "bare-floor";
+
 /// Parameters of `bare-floor`: none (the instrument is bolted to the ground).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -22,7 +22,7 @@ use crate::TestbenchError;
 use crate::instrument::{Instrument, InstrumentKind};
 use crate::predict::RunSpectra;
 use crate::procedure::{Estimate, Estimator, ProcedureDef, RunGeometry, Signal, needs_kind};
-use crate::stats::BatchedMoments;
+use crate::stats::{BatchedMoments, erfc};
 
 /// Parameters of `accel-threshold`: none (the test input is the instrument's
 /// `applied_input_ug`, the threshold its `sensor.threshold_ug`).
@@ -66,25 +66,6 @@ pub fn dead_zone_mean(c1: f64, a0: f64, mu: f64, sigma: f64) -> f64 {
     let upper = (mu - a0) * cdf(zp) + sigma * phi(zp);
     let lower = (-mu - a0) * cdf(zm) + sigma * phi(zm);
     c1 * (upper - lower)
-}
-
-/// The complementary error function (W. J. Cody's rational approximations via the
-/// Numerical Recipes `erfcc` form; relative error < 1.2e-7 everywhere).
-fn erfc(x: f64) -> f64 {
-    let z = x.abs();
-    let t = 1.0 / (1.0 + 0.5 * z);
-    let r = t
-        * (-z * z - 1.265_512_23
-            + t * (1.000_023_68
-                + t * (0.374_091_96
-                    + t * (0.096_784_18
-                        + t * (-0.186_288_06
-                            + t * (0.278_868_07
-                                + t * (-1.135_203_98
-                                    + t * (1.488_515_87
-                                        + t * (-0.822_152_23 + t * 0.170_872_77)))))))))
-            .exp();
-    if x >= 0.0 { r } else { 2.0 - r }
 }
 
 impl ProcedureDef for ThresholdParams {
@@ -263,22 +244,5 @@ mod tests {
         }
         let got = dead_zone_mean(c1, a0, mu, sigma);
         assert!((got - acc).abs() < 1e-6, "{got} vs {acc}");
-    }
-
-    #[test]
-    fn erfc_matches_known_values() {
-        for (x, want) in [
-            (0.0, 1.0),
-            (0.5, 0.479_500_122),
-            (1.0, 0.157_299_207),
-            (2.0, 0.004_677_735),
-            (-1.0, 1.842_700_793),
-        ] {
-            assert!(
-                (erfc(x) - want).abs() < 2e-7 * want.max(1e-3),
-                "{x}: {}",
-                erfc(x)
-            );
-        }
     }
 }
