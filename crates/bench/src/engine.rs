@@ -194,6 +194,7 @@ pub fn run(config: &BenchConfig, progress: &dyn BenchProgress) -> Result<BenchRe
     let results: Vec<Result<(padsim_testbench::RunReport, f64), BenchError>> = pool.install(|| {
         tasks
             .par_iter()
+            .with_max_len(1)
             .map(|(d, r, spec)| {
                 let last = AtomicU64::new(0);
                 let started = Instant::now();

@@ -73,6 +73,14 @@ name = "block-average"
 params = { averaging_times_s = [5.0, 50.0] }
 "#;
 
+/// The warm-up of every run but the full bench's gyro run (s): the designs' slowest closed
+/// loops settle in it. The slowest are the accelerometer erection loops of `nortronics-blend`
+/// and `gyro-accel-servo`: for the blend, `s² + K_a(s + ω_i) = 0` with `K_a = 2π·0.0015` 1/s
+/// and `ω_i = K_a/4` is a double root at `−K_a/2` (time constant 212 s), whose transient
+/// `(t/212)·e^{−t/212}` is 1e-5 of its start after 3000 s (0.17 after 600 s: the platform
+/// starts level on a tilted ground, and a 600-s warm-up leaves δ 7 % above its prediction).
+pub const SETTLING_S: f64 = 3_000.0;
+
 /// An instrument and the procedures reducing its run (a fragment of a scenario).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -104,12 +112,12 @@ pub struct RunRecord {
 pub enum Length {
     /// The whole bench (a few minutes): the gyro run 12 h (9000 s of warm-up, five time
     /// constants of the 30-min filter; 34 200 s measured, 19 of them), the accelerometer run
-    /// 3 h (600 s warm-up; 204 blocks of 50 s).
+    /// 13 800 s ([`SETTLING_S`] of warm-up; 216 blocks of 50 s).
     Full,
-    /// The shortened bench CI runs (well under a minute): both runs 1 h of which 600 s warm-up
-    /// (the 30-s filter settles in 150 s; 66 blocks of 50 s, the block average's minimum is
-    /// 64), the drift test at τ = 10 s and 30 s only (the 10-min and 30-min filters need
-    /// 4.5 h and 7.5 h).
+    /// The shortened bench CI runs (well under a minute): [`SETTLING_S`] of warm-up in both
+    /// runs, then 1000 s of the gyro (33 time constants of its slowest filter: the drift test
+    /// at τ = 10 s and 30 s only — the 10-min and 30-min filters need 4.5 h and 7.5 h of run)
+    /// and 3300 s of the accelerometer (66 blocks of 50 s; the block average's minimum is 64).
     Short,
 }
 
@@ -137,22 +145,22 @@ impl Length {
                 },
                 RunRecord {
                     label: "accelerometer".into(),
-                    duration_s: 10_800.0,
-                    warmup_s: 600.0,
+                    duration_s: 13_800.0,
+                    warmup_s: SETTLING_S,
                     setup: setup(ACCEL_SETUP),
                 },
             ],
             Length::Short => vec![
                 RunRecord {
                     label: "gyro".into(),
-                    duration_s: 3_600.0,
-                    warmup_s: 600.0,
+                    duration_s: 4_000.0,
+                    warmup_s: SETTLING_S,
                     setup: setup(GYRO_SETUP_SHORT),
                 },
                 RunRecord {
                     label: "accelerometer".into(),
-                    duration_s: 3_900.0,
-                    warmup_s: 600.0,
+                    duration_s: 6_300.0,
+                    warmup_s: SETTLING_S,
                     setup: setup(ACCEL_SETUP),
                 },
             ],

@@ -11,6 +11,8 @@
 //! - `padsim batch`: every run of many scenarios and sweeps, in parallel, resumable, sharded
 //!   for a cluster, with summaries ([`batch`], [`summary`]); `padsim merge` joins the shards
 //!   ([`merge`]).
+//! - `padsim bench designs`: the design regression bench against committed baselines, and
+//!   the designs' ranking ([`bench`]).
 //! - `padsim analyze`: predictions and the noise budget of a scenario ([`analyze`]).
 //! - `padsim plot`: a scenario's figures as PNG or SVG: δ PSD, Bode, noise budget, Allan
 //!   deviation, Table I ([`plot`]).
@@ -30,6 +32,7 @@ use clap::{Parser, Subcommand};
 
 pub mod analyze;
 pub mod batch;
+pub mod bench;
 pub mod csv;
 pub mod dump;
 pub mod merge;
@@ -64,6 +67,9 @@ pub enum Command {
     /// Combine the output folders of a batch's shards into the folder the whole batch would
     /// have written (the same summaries, byte for byte).
     Merge(merge::MergeArgs),
+    /// Regression benches: `padsim bench designs` runs every design under the standard
+    /// procedures against committed baselines, and ranks the designs on the same run.
+    Bench(bench::BenchArgs),
     /// Predict a scenario's metrics and its noise budget (each source's share of each metric, per
     /// Table I band and in total) without a time-domain run; --simulate adds the one-source runs.
     Analyze(analyze::AnalyzeArgs),
@@ -130,6 +136,7 @@ pub fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Command::Run(a) => run::run(a),
         Command::Batch(a) => batch::run(a),
         Command::Merge(a) => merge::run(a),
+        Command::Bench(a) => bench::run(a),
         Command::Analyze(a) => analyze::run(a),
         Command::Plot(a) => plot::run(a),
         Command::Paper(a) => paper::run(a),
