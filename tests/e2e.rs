@@ -8,8 +8,8 @@ mod e2e {
     pub mod active_over_passive;
     pub mod batch;
     pub mod broken_scenarios;
-    pub mod design_bench;
     pub mod budget;
+    pub mod design_bench;
     pub mod drift_test;
     pub mod gyro_accel_servo;
     pub mod mit_response;

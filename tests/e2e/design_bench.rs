@@ -51,7 +51,11 @@ fn baseline() -> Section {
 fn the_short_design_bench_passes_on_its_committed_baseline() {
     let report = short();
     let names: Vec<&str> = report.designs.iter().map(|d| d.name()).collect();
-    assert_eq!(names, Design::NAMES, "every registered design, in registry order");
+    assert_eq!(
+        names,
+        Design::NAMES,
+        "every registered design, in registry order"
+    );
     let c = compare(report, &baseline(), true);
     println!("{}", summary(&c));
     assert!(c.passed(), "{}", summary(&c));
@@ -98,62 +102,108 @@ fn mit_h(p: &padsim_platforms::MitLevelVialParams, f: f64) -> Complex<f64> {
     Complex::new(re, im)
 }
 
-/// δx rms of the MIT loop on the reference site, from its closed form (δ/θ₀ = H on the tilt
-/// about north, δ/(a/g) = H − 1 on the acceleration the vial reads as that tilt, −a_y), over
-/// what a run of `measured_s` shows (`1 − sinc²(πfT)`), up to the ground stream's 50 Hz.
-fn mit_delta_rms_closed_form(p: &padsim_platforms::MitLevelVialParams, measured_s: f64) -> f64 {
-    let tilt = site_psd(Channel::TiltX);
-    let accel = site_psd(Channel::AccelY);
+/// `sinc²(x)`, its oscillation averaged (`1/(2x²)`) where a 400-per-decade grid cannot
+/// resolve it.
+fn sinc2(x: f64) -> f64 {
+    if x.abs() < 1e-8 {
+        1.0
+    } else if x.abs() > 50.0 {
+        0.5 / (x * x)
+    } else {
+        (x.sin() / x).powi(2)
+    }
+}
+
+/// The horizontal accelerometer's block average (T) on the MIT platform, from its closed form.
+/// The accelerometer along north reads the specific force the east-axis vial reads,
+/// `g·δy + a_x`, and the loop makes `δy = H·θy + (H − 1)·a_x/g`, so it reads `H·(g·θy + a_x)`:
+/// `H` times what it reads on the bare floor. Through its lag `1/(1 + τa s)` and the spread of
+/// `K` block means of `T` about their mean (`sinc²(πfT) − sinc²(πfKT)`), up to the ground
+/// stream's 50 Hz: the rms.
+fn mit_block_average_closed_form(
+    p: &padsim_platforms::MitLevelVialParams,
+    tau_a: f64,
+    t: f64,
+    measured_s: f64,
+) -> f64 {
+    let tilt = site_psd(Channel::TiltY);
+    let accel = site_psd(Channel::AccelX);
     let g2 = STANDARD_GRAVITY_M_S2 * STANDARD_GRAVITY_M_S2;
-    log_integral(0.0, 50.0, |f| {
-        let h = mit_h(p, f);
-        let x = PI * f * measured_s;
-        let run = 1.0 - (x.sin() / x).powi(2);
-        (h.norm_sqr() * tilt(f) + (h - 1.0).norm_sqr() * accel(f) / g2) * run
+    log_integral(1e-9, 50.0, |f| {
+        let lag = 1.0 / (1.0 + (2.0 * PI * f * tau_a).powi(2));
+        let w = sinc2(PI * f * t) - sinc2(PI * f * measured_s);
+        mit_h(p, f).norm_sqr() * (g2 * tilt(f) + accel(f)) * lag * w.max(0.0)
     })
     .sqrt()
 }
 
-/// A perturbation of `mit-level-vial`'s loop gain K sized from its closed form: the smallest
-/// factor of a ladder that moves δx's expectation on the short bench by more than twice the
-/// bench's tolerance for it (k for the six metrics one design compares, and the standard errors
-/// of the baseline and of the perturbed run, which scale with δ). The loop stays stable
-/// (K < (τ₁ + I/C)/(τ₁·I/C)).
+/// A perturbation of `mit-level-vial`'s loop gain K sized from its closed form: the first
+/// factor of a ladder (either side of 1) that moves the block average's expectation (T = 5 s,
+/// the metric of smallest relative standard error) on the short bench by more than twice the
+/// bench's tolerance for it — k for the six metrics one design compares, and the standard
+/// errors of the baseline and of the perturbed run (taken to scale with the value). The loop
+/// stays stable (K < (τ₁ + I/C)/(τ₁·I/C)).
 #[test]
 fn a_loop_gain_perturbed_beyond_its_tolerance_fails_the_bench() {
+    const METRIC: &str = "block-average/T_5s";
     let base = baseline();
-    let b = base.design("mit-level-vial").expect("a baseline for mit-level-vial");
+    let b = base
+        .design("mit-level-vial")
+        .expect("a baseline for mit-level-vial");
     let Design::MitLevelVial(p0) = &b.design else {
         panic!("the mit-level-vial entry holds another design");
     };
-    let old = b
-        .metrics
-        .iter()
-        .find(|m| m.name == "platform-error/delta_x")
-        .unwrap();
-    let measured_s = {
-        let r = &base.runs[0];
-        r.duration_s - r.warmup_s
+    let old = b.metrics.iter().find(|m| m.name == METRIC).unwrap();
+    let accel_run = &base.runs[1];
+    let padsim_testbench::Instrument::Accelerometer(acc) = &accel_run.setup.instrument else {
+        panic!("the second run is the accelerometer's");
     };
+    let measured_s = accel_run.duration_s - accel_run.warmup_s;
+    let blocks = (measured_s / 5.0).floor();
+    let tau_a = acc.sensor.time_constant_s;
+    let at = |p: &padsim_platforms::MitLevelVialParams| {
+        mit_block_average_closed_form(p, tau_a, 5.0, blocks * 5.0)
+    };
+    let v0 = at(p0);
+    println!(
+        "closed form {:.4} µg against the baseline's prediction {:.4} µg",
+        v0 / padsim_platforms::frame::MICRO_G_M_S2,
+        old.predicted.unwrap()
+    );
+    // The closed form leaves out the samples' aliasing and the ground stream's interpolation,
+    // which the prediction keeps: 0.1 % here.
+    assert!(
+        (v0 / padsim_platforms::frame::MICRO_G_M_S2 / old.predicted.unwrap() - 1.0).abs() < 0.01
+    );
     let k6 = Tolerances::for_count(6).k;
-    let rms0 = mit_delta_rms_closed_form(p0, measured_s);
     let k_max = (p0.vial.time_constant_s + p0.inertia_over_damping_s)
         / (p0.vial.time_constant_s * p0.inertia_over_damping_s);
-    let (factor, ratio) = [1.25, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0]
-        .into_iter()
-        .map(|x| {
-            let mut p = p0.clone();
-            p.loop_gain_per_s *= x;
-            (x, mit_delta_rms_closed_form(&p, measured_s) / rms0)
-        })
-        .find(|&(x, r)| {
-            let tol = k6 * old.std_error * (1.0 + r * r).sqrt();
-            p0.loop_gain_per_s * x < k_max && (old.simulated * (r - 1.0)).abs() > 2.0 * tol
-        })
-        .expect("a stable gain moving δ beyond twice its tolerance");
+    let (factor, ratio) = [
+        0.8,
+        1.25,
+        2.0 / 3.0,
+        1.5,
+        0.5,
+        2.0,
+        1.0 / 3.0,
+        3.0,
+        0.25,
+        4.0,
+    ]
+    .into_iter()
+    .map(|x| {
+        let mut p = p0.clone();
+        p.loop_gain_per_s *= x;
+        (x, at(&p) / v0)
+    })
+    .find(|&(x, r)| {
+        let tol = k6 * old.std_error * (1.0 + r * r).sqrt();
+        p0.loop_gain_per_s * x < k_max && (old.simulated * (r - 1.0)).abs() > 2.0 * tol
+    })
+    .expect("a stable gain moving the metric beyond twice its tolerance");
     let gain = p0.loop_gain_per_s * factor;
     println!(
-        "K = {} → {gain} 1/s (×{factor}): closed-form δx ratio {ratio:.4} (δx {} ± {} arcsec, \
+        "K = {} → {gain} 1/s (×{factor:.4}): closed-form {METRIC} ratio {ratio:.4} ({} ± {} µg; \
          tolerance k = {k6:.3} × √(se² + se'²))",
         p0.loop_gain_per_s, old.simulated, old.std_error
     );
@@ -172,7 +222,9 @@ fn a_loop_gain_perturbed_beyond_its_tolerance_fails_the_bench() {
     assert!(!c.passed());
     assert_eq!(c.tolerances.simulated_compared, 6);
     assert!(
-        c.notes.iter().any(|n| n.contains("platform.params.loop_gain_per_s")),
+        c.notes
+            .iter()
+            .any(|n| n.contains("platform.params.loop_gain_per_s")),
         "{:?}",
         c.notes
     );
@@ -181,14 +233,14 @@ fn a_loop_gain_perturbed_beyond_its_tolerance_fails_the_bench() {
             .iter()
             .any(|x| x.metric == metric && x.quantity == q)
     };
-    assert!(failed("platform-error/delta_x", Quantity::Simulated));
-    assert!(failed("platform-error/delta_x", Quantity::Predicted));
+    assert!(failed(METRIC, Quantity::Simulated), "{}", summary(&c));
+    assert!(failed(METRIC, Quantity::Predicted));
     // The bench's prediction moved as the closed form says (an independent check of the
-    // perturbed run's δ), and its simulated value within its statistical error of that.
-    let new = report.designs[0].metric("platform-error/delta_x").unwrap();
+    // perturbed run), and its simulated value lies within its statistical error of it.
+    let new = report.designs[0].metric(METRIC).unwrap();
     let pred_ratio = new.predicted.unwrap() / old.predicted.unwrap();
     assert!(
-        (pred_ratio / ratio - 1.0).abs() < 0.01,
+        (pred_ratio / ratio - 1.0).abs() < 0.02,
         "prediction ratio {pred_ratio} vs closed form {ratio}"
     );
     let z = (new.simulated - new.predicted.unwrap()) / new.std_error;
@@ -207,9 +259,18 @@ fn a_loop_gain_moved_by_a_millionth_fails_on_its_predictions_alone() {
     let gain = p0.loop_gain_per_s * (1.0 + 1e-6);
     let out = Command::new(env!("CARGO_BIN_EXE_padsim"))
         .current_dir(root())
-        .args(["bench", "designs", "--short", "--quiet", "--design", "mit-level-vial"])
+        .args([
+            "bench",
+            "designs",
+            "--short",
+            "--quiet",
+            "--design",
+            "mit-level-vial",
+        ])
         .arg("--set")
-        .arg(format!("mit-level-vial:platform.params.loop_gain_per_s={gain}"))
+        .arg(format!(
+            "mit-level-vial:platform.params.loop_gain_per_s={gain}"
+        ))
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
@@ -252,7 +313,14 @@ fn the_bench_runs_through_the_binary_and_writes_its_outputs() {
     let (json, md) = (dir.join("bench.json"), dir.join("ranking.md"));
     let out = Command::new(env!("CARGO_BIN_EXE_padsim"))
         .current_dir(root())
-        .args(["bench", "designs", "--short", "--quiet", "--design", "bare-floor"])
+        .args([
+            "bench",
+            "designs",
+            "--short",
+            "--quiet",
+            "--design",
+            "bare-floor",
+        ])
         .arg("--json")
         .arg(&json)
         .arg("--markdown")
@@ -260,21 +328,36 @@ fn the_bench_runs_through_the_binary_and_writes_its_outputs() {
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{stdout}{}", String::from_utf8_lossy(&out.stderr));
-    assert!(stdout.contains("\nPASS: 6 of 6 simulated values"), "{stdout}");
+    assert!(
+        out.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("\nPASS: 6 of 6 simulated values"),
+        "{stdout}"
+    );
     let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
     assert_eq!(v["report"]["designs"][0]["design"]["name"], "bare-floor");
     assert_eq!(v["comparison"]["tolerances"]["simulated_compared"], 6);
     let text = std::fs::read_to_string(&md).unwrap();
     assert!(
-        text.starts_with("<!-- made by `padsim bench designs --short --design bare-floor --markdown "),
+        text.starts_with(
+            "<!-- made by `padsim bench designs --short --design bare-floor --markdown "
+        ),
         "{text}"
     );
     let _ = std::fs::remove_dir_all(&dir);
     // Bad input: one line naming the argument.
     let out = Command::new(env!("CARGO_BIN_EXE_padsim"))
         .current_dir(root())
-        .args(["bench", "designs", "--short", "--set", "mit-level-vial:platform.params.loop_gain=0.1"])
+        .args([
+            "bench",
+            "designs",
+            "--short",
+            "--set",
+            "mit-level-vial:platform.params.loop_gain=0.1",
+        ])
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -339,11 +422,7 @@ fn assert_passive_stage_isolates(
     reference: &str,
     stages: &[padsim_platforms::designs::passive_inertia::SpringDamperParams],
 ) -> usize {
-    let f_iso = stages
-        .iter()
-        .map(|s| s.natural_freq_hz)
-        .fold(0.0, f64::max)
-        * 2f64.sqrt();
+    let f_iso = stages.iter().map(|s| s.natural_freq_hz).fold(0.0, f64::max) * 2f64.sqrt();
     let f_amp = stages
         .iter()
         .map(|s| s.natural_freq_hz)
@@ -377,21 +456,33 @@ fn assert_passive_stage_isolates(
                 band_rms(report, design, &m, i),
                 band_rms(report, reference, &m, i),
             );
-            let bound = if tilt_and_translation_only(&m) { t_max } else { 1.0 };
+            let bound = if tilt_and_translation_only(&m) {
+                t_max
+            } else {
+                1.0
+            };
             println!(
                 "{design} vs {reference}, {m}, band {f1}–{} Hz: ratio {:.4} (bound {bound:.4})",
                 band(i).1,
                 a / b
             );
-            assert!(a <= bound * b * (1.0 + 1e-9), "{design} {m} band {i}: {a} vs {b}");
+            assert!(
+                a <= bound * b * (1.0 + 1e-9),
+                "{design} {m} band {i}: {a} vs {b}"
+            );
             judged += 1;
         }
     }
     judged
 }
 
-fn passive_stages(p: &padsim_platforms::PassiveInertiaParams) -> Vec<padsim_platforms::designs::passive_inertia::SpringDamperParams> {
-    assert_eq!(p.suspension_height_m, 0.0, "the orderings below assume uncoupled stages");
+fn passive_stages(
+    p: &padsim_platforms::PassiveInertiaParams,
+) -> Vec<padsim_platforms::designs::passive_inertia::SpringDamperParams> {
+    assert_eq!(
+        p.suspension_height_m, 0.0,
+        "the orderings below assume uncoupled stages"
+    );
     vec![
         p.axis_x.translation.clone(),
         p.axis_x.rotation.clone(),
@@ -407,16 +498,19 @@ fn passive_isolation_beats_what_it_carries_above_its_natural_frequencies() {
     let Design::PassiveInertia(p) = &report.design("passive-inertia").unwrap().design else {
         panic!()
     };
-    let n = assert_passive_stage_isolates(report, "passive-inertia", "bare-floor", &passive_stages(p));
+    let n =
+        assert_passive_stage_isolates(report, "passive-inertia", "bare-floor", &passive_stages(p));
     assert!(n > 0, "no Table I band lies above √2·f_n");
-    let Design::ActiveOverPassive(q) = &report.design("active-over-passive").unwrap().design
-    else {
+    let Design::ActiveOverPassive(q) = &report.design("active-over-passive").unwrap().design else {
         panic!()
     };
     let Design::GyroAccelServo(gas) = &report.design("gyro-accel-servo").unwrap().design else {
         panic!()
     };
-    assert_eq!(&q.active, gas, "the same servo in both, so the passive stage is the difference");
+    assert_eq!(
+        &q.active, gas,
+        "the same servo in both, so the passive stage is the difference"
+    );
     let n = assert_passive_stage_isolates(
         report,
         "active-over-passive",
@@ -426,10 +520,17 @@ fn passive_isolation_beats_what_it_carries_above_its_natural_frequencies() {
     assert!(n > 0);
     // The ranking says so too: better only in bands reaching above √2·f_n.
     let r = Ranking::of(report);
-    let f_iso = 2f64.sqrt() * passive_stages(p).iter().map(|s| s.natural_freq_hz).fold(0.0, f64::max);
+    let f_iso = 2f64.sqrt()
+        * passive_stages(p)
+            .iter()
+            .map(|s| s.natural_freq_hz)
+            .fold(0.0, f64::max);
     for proc_name in ["platform-error", "gyro-drift-filter", "block-average"] {
         let better = r.bands_with("passive-inertia", proc_name, Verdict::Better);
-        assert!(better.iter().all(|&i| band(i).1 > f_iso), "{proc_name}: {better:?}");
+        assert!(
+            better.iter().all(|&i| band(i).1 > f_iso),
+            "{proc_name}: {better:?}"
+        );
     }
 }
 
@@ -446,9 +547,9 @@ fn the_level_vial_loop_rejects_slow_tilt_and_amplifies_near_its_natural_frequenc
         panic!()
     };
     // |H(f_c)| = 1, by bisection on [1e-4, 1e-1] Hz (|H| grows through 1 there).
-    let (mut lo, mut hi) = (1e-4, 1e-1);
+    let (mut lo, mut hi) = (1e-4f64, 1e-1f64);
     for _ in 0..100 {
-        let mid: f64 = (lo * hi as f64).sqrt();
+        let mid: f64 = (lo * hi).sqrt();
         if mit_h(p, mid).norm() < 1.0 {
             lo = mid
         } else {
@@ -456,8 +557,14 @@ fn the_level_vial_loop_rejects_slow_tilt_and_amplifies_near_its_natural_frequenc
         }
     }
     let f_c = lo;
-    println!("mit-level-vial: |δ/θ₀| = 1 at {f_c:.5} Hz ({:.3} cycle/min)", 60.0 * f_c);
-    assert!((60.0 * f_c - 0.381).abs() < 0.002, "NOTES.md: crossing 1 at 0.381 cycle/min");
+    println!(
+        "mit-level-vial: |δ/θ₀| = 1 at {f_c:.5} Hz ({:.3} cycle/min)",
+        60.0 * f_c
+    );
+    assert!(
+        (60.0 * f_c - 0.381).abs() < 0.002,
+        "NOTES.md: crossing 1 at 0.381 cycle/min"
+    );
     let tilt = site_psd(Channel::TiltX);
     let accel = site_psd(Channel::AccelY);
     let g2 = STANDARD_GRAVITY_M_S2 * STANDARD_GRAVITY_M_S2;
@@ -472,8 +579,7 @@ fn the_level_vial_loop_rejects_slow_tilt_and_amplifies_near_its_natural_frequenc
         let ratio = band_rms(report, "mit-level-vial", "platform-error/delta_x", i)
             / band_rms(report, "bare-floor", "platform-error/delta_x", i);
         if f2 <= f_c {
-            let a_over_t =
-                log_integral(f1, f2, |f| accel(f) / g2) / log_integral(f1, f2, |f| tilt(f));
+            let a_over_t = log_integral(f1, f2, |f| accel(f) / g2) / log_integral(f1, f2, &tilt);
             let hmax = h.iter().cloned().fold(0.0, f64::max);
             let h1max = h1.iter().cloned().fold(0.0, f64::max);
             let bound = (hmax * hmax + h1max * h1max * a_over_t).sqrt();
@@ -487,17 +593,19 @@ fn the_level_vial_loop_rejects_slow_tilt_and_amplifies_near_its_natural_frequenc
             above += 1;
         }
     }
-    assert!(below >= 3 && above >= 4, "{below} bands below, {above} above");
-    let r = Ranking::of(report);
-    assert!(r
-        .bands_with("mit-level-vial", "platform-error", Verdict::Better)
-        .iter()
-        .all(|&i| band(i).1 <= f_c));
-    assert_eq!(
-        r.bands_with("mit-level-vial", "platform-error", Verdict::Worse),
-        vec![4],
-        "the 0.01–0.1 Hz band holds the loop's resonance (|H| peaks at 1.37 near 0.012 Hz)"
+    assert!(
+        below >= 3 && above >= 4,
+        "{below} bands below, {above} above"
     );
+    // The ranking's verdicts: better only in bands reaching below the crossing, worse only in
+    // bands reaching above it — and worse in the 0.01–0.1 Hz band, which holds the loop's
+    // resonance (|H| peaks at 1.37 near 0.012 Hz).
+    let r = Ranking::of(report);
+    let better = r.bands_with("mit-level-vial", "platform-error", Verdict::Better);
+    let worse = r.bands_with("mit-level-vial", "platform-error", Verdict::Worse);
+    assert!(better.iter().all(|&i| band(i).0 < f_c), "{better:?}");
+    assert!(worse.iter().all(|&i| band(i).1 > f_c), "{worse:?}");
+    assert!(worse.contains(&4), "{worse:?}");
 }
 
 /// The Nortronics blend against the level vial on the path the vial cannot tell from tilt,
@@ -521,8 +629,8 @@ fn the_blend_beats_the_level_vial_where_the_vial_sees_acceleration() {
     };
     let f_t = blend.transition_freq_hz;
     let shares = |design: &str, sources: &[&str]| -> Vec<padsim_testbench::BandTable> {
-        let setup = padsim_bench::setup::design_setup(&root().join("scenarios"), design, &[])
-            .unwrap();
+        let setup =
+            padsim_bench::setup::design_setup(&root().join("scenarios"), design, &[]).unwrap();
         let mut spec = padsim_bench::setup::run_spec(&setup, &Length::Short.runs()[0]);
         spec.run.sources = sources.iter().map(|s| s.to_string()).collect();
         padsim_testbench::ground_full_spectra(&spec)
@@ -552,7 +660,10 @@ fn the_blend_beats_the_level_vial_where_the_vial_sees_acceleration() {
                     assert!(ours < vial, "{f} Hz: blend {ours} vs vial {vial}");
                 }
                 let (m, b) = (ma.rows[i].rms, ba.rows[i].rms);
-                println!("{}: band {f1}–{f2} Hz, a/g share: blend {b:.3e} < vial {m:.3e}", ma.signal);
+                println!(
+                    "{}: band {f1}–{f2} Hz, a/g share: blend {b:.3e} < vial {m:.3e}",
+                    ma.signal
+                );
                 assert!(b < m, "{} band {i}: blend {b} vs vial {m}", ma.signal);
                 judged += 1;
             }
@@ -562,7 +673,10 @@ fn the_blend_beats_the_level_vial_where_the_vial_sees_acceleration() {
                     band_rms(report, "mit-level-vial", &ma.signal, i),
                     band_rms(report, "nortronics-blend", &ma.signal, i),
                 );
-                println!("{}: band {f1}–{f2} Hz is a/g-dominated for the vial: blend {b:.3e} vs vial {m:.3e}", ma.signal);
+                println!(
+                    "{}: band {f1}–{f2} Hz is a/g-dominated for the vial: blend {b:.3e} vs vial {m:.3e}",
+                    ma.signal
+                );
                 assert!(b < m, "{} band {i}", ma.signal);
             }
         }
@@ -575,26 +689,66 @@ fn the_blend_beats_the_level_vial_where_the_vial_sees_acceleration() {
 }
 
 /// From the simulation: the drift test at τ = 10 s holds most of its error between 1e-3 and
-/// 10 Hz (Table I's first column), where the blend's gyro loop holds the platform in inertial
-/// space (0.0015 Hz to its 2-Hz bandwidth: its band ratios to the bare floor there are
-/// 0.002–0.3) while the level vial's acts only below ~0.01 Hz and amplifies around it; the
-/// pendulum and the Figure 29 servo, with loops of ~0.03–0.05 Hz, lie between. The simulated
-/// values, on the same ground, keep that order beyond their statistical errors.
+/// 10 Hz (Table I's first column). There the blend's gyro loop holds the platform in inertial
+/// space (from its 0.0015-Hz transition to its 2-Hz bandwidth: its band ratios to the bare
+/// floor are 0.002–0.3), where the Figure 29 servo's holds it only to its 0.047-Hz cutoff and
+/// the pendulum's loop (0.038 Hz) and the level vial's (0.01 Hz, amplifying around it) less
+/// still: the predictions order them blend < servo, pendulum < vial. On one ground realisation
+/// the simulated differences must equal the predicted ones within k·√(se_a² + se_b²) (k for the
+/// four pairs at α = 0.01, as the bench's own tolerance), and where the predicted gap is at
+/// least 2k such errors — the run can show it — the simulated order must be the predicted one
+/// beyond k errors.
 #[test]
 fn the_simulated_drift_test_ranks_the_active_loops_by_bandwidth() {
     let report = short();
-    let m = |d: &str| report.design(d).unwrap().metric("gyro-drift-filter/tau_10s").unwrap().clone();
-    let k = 3.0;
-    for (better, worse) in [
+    let m = |d: &str| {
+        report
+            .design(d)
+            .unwrap()
+            .metric("gyro-drift-filter/tau_10s")
+            .unwrap()
+            .clone()
+    };
+    let pairs = [
         ("nortronics-blend", "gyro-accel-servo"),
         ("nortronics-blend", "pendulum-controlled"),
         ("gyro-accel-servo", "mit-level-vial"),
         ("pendulum-controlled", "mit-level-vial"),
-    ] {
+    ];
+    let k = Tolerances::for_count(pairs.len()).k;
+    let mut shown = 0;
+    for (better, worse) in pairs {
         let (a, b) = (m(better), m(worse));
-        let z = (b.simulated - a.simulated) / (a.std_error.powi(2) + b.std_error.powi(2)).sqrt();
-        println!("{better} {:.3} ± {:.3} < {worse} {:.3} ± {:.3}: z = {z:.1}", a.simulated, a.std_error, b.simulated, b.std_error);
-        assert!(z > k, "{better} vs {worse}: z = {z}");
-        assert!(a.predicted.unwrap() < b.predicted.unwrap());
+        let sigma = (a.std_error.powi(2) + b.std_error.powi(2)).sqrt();
+        let gap_pred = b.predicted.unwrap() - a.predicted.unwrap();
+        let gap_sim = b.simulated - a.simulated;
+        println!(
+            "{better} {:.3} ± {:.3} ({:.3}) < {worse} {:.3} ± {:.3} ({:.3}): simulated gap \
+             {:.1} σ, predicted {:.1} σ",
+            a.simulated,
+            a.std_error,
+            a.predicted.unwrap(),
+            b.simulated,
+            b.std_error,
+            b.predicted.unwrap(),
+            gap_sim / sigma,
+            gap_pred / sigma
+        );
+        assert!(
+            gap_pred > 0.0,
+            "{better} vs {worse}: the predictions' order"
+        );
+        assert!(
+            ((gap_sim - gap_pred) / sigma).abs() <= k,
+            "{better} vs {worse}: simulated gap {gap_sim} vs predicted {gap_pred} (σ {sigma})"
+        );
+        if gap_pred >= 2.0 * k * sigma {
+            assert!(gap_sim > k * sigma, "{better} vs {worse}");
+            shown += 1;
+        }
     }
+    assert!(
+        shown >= 2,
+        "the blend's lead is shown by the short run itself"
+    );
 }

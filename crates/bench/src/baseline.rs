@@ -130,11 +130,9 @@ impl BaselineFile {
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
             Err(e) => return Err(bad(format!("cannot read: {e}"))),
         };
-        let file: BaselineFile = serde_json::from_str(&text).map_err(|e| {
-            BenchError::Baseline {
-                path: path.to_path_buf(),
-                reason: format!("line {} column {}: {e}", e.line(), e.column()),
-            }
+        let file: BaselineFile = serde_json::from_str(&text).map_err(|e| BenchError::Baseline {
+            path: path.to_path_buf(),
+            reason: format!("line {} column {}: {e}", e.line(), e.column()),
         })?;
         if file.format != FORMAT {
             return Err(bad(format!(

@@ -168,7 +168,12 @@ impl Comparison {
 }
 
 /// Leaf values of `a` and `b` (JSON) that differ, as `path: a → b`.
-fn json_differences(prefix: &str, a: &serde_json::Value, b: &serde_json::Value, out: &mut Vec<String>) {
+fn json_differences(
+    prefix: &str,
+    a: &serde_json::Value,
+    b: &serde_json::Value,
+    out: &mut Vec<String>,
+) {
     use serde_json::Value;
     match (a, b) {
         (Value::Object(x), Value::Object(y)) => {
@@ -344,8 +349,17 @@ pub fn compare(report: &BenchReport, baseline: &Section, all_designs: bool) -> C
 /// tolerance and, for simulated values, `z` against the combined standard error.
 pub fn check_table(checks: &[&Check]) -> String {
     let headers: Vec<String> = [
-        "design", "metric", "quantity", "old", "new", "change", "change %", "tolerance", "z",
-        "unit", "",
+        "design",
+        "metric",
+        "quantity",
+        "old",
+        "new",
+        "change",
+        "change %",
+        "tolerance",
+        "z",
+        "unit",
+        "",
     ]
     .iter()
     .map(|s| s.to_string())

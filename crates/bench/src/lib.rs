@@ -47,8 +47,7 @@ pub use compare::{
     compare, summary,
 };
 pub use engine::{
-    BenchConfig, BenchProgress, BenchReport, DesignResult, NoProgress, RunTiming, git_revision,
-    run,
+    BenchConfig, BenchProgress, BenchReport, DesignResult, NoProgress, RunTiming, git_revision, run,
 };
 pub use ranking::{BandComparison, MetricBands, ProcedureBands, Ranking, Verdict};
 pub use setup::{DesignSetup, Length, Override, RunRecord, SEED, TestSetup};

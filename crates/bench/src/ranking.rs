@@ -168,7 +168,12 @@ impl Ranking {
         let bare = report.design(bare_floor::NAME);
         let order: Vec<_> = bare
             .into_iter()
-            .chain(report.designs.iter().filter(|d| d.name() != bare_floor::NAME))
+            .chain(
+                report
+                    .designs
+                    .iter()
+                    .filter(|d| d.name() != bare_floor::NAME),
+            )
             .collect();
         let rows = order
             .iter()

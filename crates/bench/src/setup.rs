@@ -235,8 +235,12 @@ impl Override {
 
 /// A TOML value written alone (`0.05`, `[1.0, 2.0]`, `{ a = 1 }`) as a [`Doc`].
 fn parse_value(value: &str) -> Result<Doc, String> {
-    let mut doc: Doc = toml::from_str(&format!("value = {value}"))
-        .map_err(|e| format!("`{value}` is not a TOML value ({})", one_line(&e.to_string())))?;
+    let mut doc: Doc = toml::from_str(&format!("value = {value}")).map_err(|e| {
+        format!(
+            "`{value}` is not a TOML value ({})",
+            one_line(&e.to_string())
+        )
+    })?;
     doc.remove("value")
         .ok_or_else(|| format!("`{value}` is not a TOML value"))
 }
@@ -381,8 +385,14 @@ mod tests {
             ("mit-level-vial:platform.params.x", "no `=`"),
             ("no-such:platform.params.x=1", "unknown"),
             ("mit-level-vial:run.duration_s=1", "not `run.duration_s`"),
-            ("mit-level-vial:platform.name=\"bare-floor\"", "the design itself"),
-            ("mit-level-vial:platform.params.loop_gain_per_s=0.0.1", "not a TOML value"),
+            (
+                "mit-level-vial:platform.name=\"bare-floor\"",
+                "the design itself",
+            ),
+            (
+                "mit-level-vial:platform.params.loop_gain_per_s=0.0.1",
+                "not a TOML value",
+            ),
         ] {
             let e = Override::parse(arg).unwrap_err().to_string();
             assert!(e.starts_with(&format!("--set {arg}: ")), "{e}");

@@ -67,7 +67,11 @@ pub fn markdown(headers: &[String], rows: &[Vec<String>]) -> String {
     let esc = |c: &str| c.replace('|', "\\|");
     let mut out = format!(
         "| {} |\n",
-        headers.iter().map(|h| esc(h)).collect::<Vec<_>>().join(" | ")
+        headers
+            .iter()
+            .map(|h| esc(h))
+            .collect::<Vec<_>>()
+            .join(" | ")
     );
     out.push_str(&format!(
         "|{}|\n",

@@ -54,7 +54,11 @@ pub struct DesignsArgs {
     #[arg(long)]
     pub update_baseline: bool,
     /// The baseline file.
-    #[arg(long, value_name = "FILE", default_value = "benches/baselines/designs.json")]
+    #[arg(
+        long,
+        value_name = "FILE",
+        default_value = "benches/baselines/designs.json"
+    )]
     pub baseline: PathBuf,
     /// The folder of the designs' shipped scenarios (`<design>.toml` each: its parameters and
     /// step).
@@ -208,10 +212,16 @@ fn designs(a: DesignsArgs) -> Result<()> {
     out.push('\n');
     out.push_str(&ranking.to_text());
     out.push_str("\nrun times (all runs on a pool of threads: each is one core's time):\n");
-    let headers: Vec<String> = ["design", "run", "simulated s", "wall s", "simulated s / wall s"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let headers: Vec<String> = [
+        "design",
+        "run",
+        "simulated s",
+        "wall s",
+        "simulated s / wall s",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
     let rows: Vec<Vec<String>> = report
         .designs
         .iter()
@@ -254,7 +264,8 @@ fn designs(a: DesignsArgs) -> Result<()> {
             ranking: &ranking,
             comparison: comparison.as_ref(),
         };
-        let mut text = serde_json::to_string_pretty(&json).context("cannot serialise the results")?;
+        let mut text =
+            serde_json::to_string_pretty(&json).context("cannot serialise the results")?;
         text.push('\n');
         write_atomic(path, text.as_bytes())?;
     }
@@ -271,7 +282,10 @@ fn designs(a: DesignsArgs) -> Result<()> {
             report
                 .runs
                 .iter()
-                .map(|r| format!("{} run {} s, {} s warm-up", r.label, r.duration_s, r.warmup_s))
+                .map(|r| format!(
+                    "{} run {} s, {} s warm-up",
+                    r.label, r.duration_s, r.warmup_s
+                ))
                 .collect::<Vec<_>>()
                 .join(", "),
             ranking.to_markdown()

@@ -79,8 +79,8 @@
 //! ([`LevelingServo`]).
 
 use nalgebra::{Complex, DMatrix};
-use padsim_dynamics::blocks::{Gain, LeadLag, Sum};
 use padsim_dynamics::Block;
+use padsim_dynamics::blocks::{Gain, LeadLag, Sum};
 use padsim_sensors::{
     ForceRebalanceAccel, ForceRebalanceAccelParams, GyroLoop, RateIntegratingGyro,
     RateIntegratingGyroParams, SensorError,
