@@ -336,11 +336,11 @@ impl Ranking {
                     if l.is_empty() {
                         "none".to_string()
                     } else {
-                        l.join(", ")
+                        format!("{} Hz", l.join(", "))
                     }
                 };
                 out.push(format!(
-                    "{} / {}: better in {} Hz; worse in {} Hz",
+                    "{} / {}: better in {}; worse in {}",
                     b.design,
                     p.procedure,
                     list(Verdict::Better),
