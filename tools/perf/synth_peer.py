@@ -2,7 +2,7 @@
 """Same-run peer for padsim's ground synthesis: what a numpy user gets for streaming noise.
 
 Times, on 2^25 samples at 1 kHz, numpy's `standard_normal` followed by `scipy.signal.lfilter`
-through the 4th-order Kanai-Tajimi x Clough-Penzien ground filter of /work/shared/perf/peers.py
+through the 4th-order Kanai-Tajimi x Clough-Penzien ground filter of ../shared/perf/peers.py
 (the shared baseline: about 55 M samples/s on this machine), and prints samples/s (best and
 median of the repeats). Run it immediately before or after
 `cargo bench -p padsim-ground --bench synth` and compare the two in the same sitting:
