@@ -8,11 +8,11 @@ n = 4, 8, 16, and their unit white input) and `peers_mit` (the MIT level-vial lo
 inputs and padsim's outputs) wrote. On the first N steps (default 1e5) of the LTI input, times
 `scipy.signal.lsim` and `control.forced_response` (both first-order hold, as their defaults),
 on the first N_MIT steps (default 2e4) of the MIT inputs `control.input_output_response` of
-the loop written as a python-control nonlinear system (what a Python engineer would script,
-default solver settings), and checks every output against a reference with the same hold:
+the loop written as a python-control nonlinear system (what a Python engineer would script:
+default solver settings; and with the solver's step held to the input's sampling), and checks every output against a reference with the same hold:
 
 - FOH (lsim, forced_response, input_output_response, whose right-hand side interpolates the
-  input linearly): the exact FOH discretisation (`cont2discrete(..., 'foh')`) run by `dlsim`;
+  input linearly): the exact map of an input linear between samples ([`reference`]);
 - ZOH (padsim's `run_inputs`): the exact ZOH discretisation run by `dlsim`.
 
 Prints one line per measurement (parsed by tools/peers/report.py):
@@ -33,6 +33,7 @@ for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import numpy as np  # noqa: E402
 from scipy import signal  # noqa: E402
+from scipy.linalg import expm  # noqa: E402
 import control  # noqa: E402
 
 H_LTI = 1e-3  # perf_systems' step
@@ -49,11 +50,36 @@ def rel_err(y, ref):
 
 
 def reference(a, b, c, d, u, h, method):
-    """The exact `method` ('zoh' or 'foh') discretisation of (A, B, C, D), run by dlsim:
-    outputs (steps x outputs)."""
-    ad, bd, cd, dd, _ = signal.cont2discrete((a, b, c, d), h, method=method)
-    _, y, _ = signal.dlsim((ad, bd, cd, dd, h), u)
-    return np.asarray(y)
+    """The exact response of (A, B, C, D) to the samples `u` (steps x inputs) held as `method`
+    says, at the sample times (steps x outputs).
+
+    'zoh': `cont2discrete(..., 'zoh')` run by `dlsim`. 'foh' (the input linear between samples,
+    as lsim, forced_response and an ODE solver's interpolated input see it): the map
+    x[k+1] = Φx[k] + (Γ₁ − Γ₂)u[k] + Γ₂u[k+1] from the exponential of the augmented matrix
+    [[A h, B h, 0], [0, 0, I], [0, 0, 0]] (Φ, Γ₁, Γ₂ its first block row), run here.
+    (scipy's `cont2discrete(..., 'foh')` is the non-causal triangle hold, a different system:
+    0.7 % from lsim on these inputs.)
+    """
+    u = np.asarray(u, dtype=float).reshape(len(u), -1)
+    if method == "zoh":
+        ad, bd, cd, dd, _ = signal.cont2discrete((a, b, c, d), h, method="zoh")
+        _, y, _ = signal.dlsim((ad, bd, cd, dd, h), u)
+        return np.asarray(y).reshape(len(u), -1)
+    n, m = a.shape[0], u.shape[1]
+    big = np.zeros((n + 2 * m, n + 2 * m))
+    big[:n, :n] = a * h
+    big[:n, n:n + m] = b * h
+    big[n:n + m, n + m:] = np.eye(m)
+    e = expm(big)
+    phi, g1, g2 = e[:n, :n], e[:n, n:n + m], e[:n, n + m:]
+    g0 = g1 - g2
+    x = np.zeros(n)
+    y = np.empty((len(u), c.shape[0]))
+    for k in range(len(u)):
+        y[k] = c @ x + d @ u[k]
+        if k + 1 < len(u):
+            x = phi @ x + g0 @ u[k] + g2 @ u[k + 1]
+    return y
 
 
 def timed(fn, n_steps, repeats):
@@ -113,10 +139,18 @@ def mit(d, n_steps, repeats):
     u = u_all[:n_steps]
     t = np.arange(n_steps) * h
     ref_foh = reference(a, b, c, dd, u, h, "foh")
-    med, best, out = timed(lambda: control.input_output_response(sys_nl, t, u.T), n_steps, repeats)
-    err = rel_err(np.asarray(out.outputs).reshape(-1, 1), ref_foh)
-    print(f"py-mit control.input_output_response {med:.4e} {best:.4e} {err:.2e} {n_steps}",
-          flush=True)
+    # As scripted (solve_ivp's RK45 with its default tolerances, free to step over many input
+    # samples), and with the solver held to the input's sampling (max_step = dt), which it needs
+    # to see the acceleration's 3-25 Hz content at all.
+    for label, kwargs in (("default", None), ("max_step=dt", {"max_step": h})):
+        def go(kwargs=kwargs):
+            if kwargs is None:
+                return control.input_output_response(sys_nl, t, u.T)
+            return control.input_output_response(sys_nl, t, u.T, solve_ivp_kwargs=kwargs)
+        med, best, out = timed(go, n_steps, repeats)
+        err = rel_err(np.asarray(out.outputs).reshape(-1, 1), ref_foh)
+        print(f"py-mit control.input_output_response[{label}] {med:.4e} {best:.4e} {err:.2e} "
+              f"{n_steps}", flush=True)
 
 
 def main():

@@ -24,7 +24,7 @@ def best(table, key, value):
 def main():
     results, readme, machine = sys.argv[1], sys.argv[2], sys.argv[3]
     pad, c, cerr, py, pyerr = {}, {}, {}, {}, {}
-    mit, mit_py, mit_err, mit_py_err, mit_py_n = {}, 0.0, {}, None, None
+    mit, mit_err, mit_py = {}, {}, {}
     synth_rust, synth_py = 0.0, 0.0
     versions = ""
     designs = []
@@ -47,8 +47,8 @@ def main():
         elif f[0] == "padsim-mit" and len(f) == 4 and f[1] != "method":
             best(mit, f[1], float(f[3]))
         elif f[0] == "py-mit":
-            mit_py = max(mit_py, float(f[3]))
-            mit_py_err, mit_py_n = float(f[4]), int(f[5])
+            rate = max(mit_py.get(f[1], (0.0,))[0], float(f[3]))
+            mit_py[f[1]] = (rate, float(f[4]), int(f[5]))
         elif f[0] == "check-mit":
             mit_err[f[1]] = (float(f[2]), int(f[3]))
         elif "M samples/s" in line and "mean square" in line:
@@ -97,14 +97,18 @@ def main():
             e, n = mit_err.get(f"padsim-{m}", (float("nan"), 0))
             out.append(f"| padsim `run_inputs`, {m.upper()} | {rate:.3e} | {e:.1e} | exact ZOH "
                        f"map (scipy `cont2discrete` + `dlsim`), {n} steps |")
-        out.append(f"| python-control `input_output_response` (nonlinear system, default "
-                   f"solver) | {mit_py:.3e} | {mit_py_err:.1e} | exact FOH map, {mit_py_n} "
-                   f"steps |")
+        for label, (rate, e, n) in mit_py.items():
+            variant = label.split("[", 1)[1].rstrip("]") if "[" in label else "default"
+            out.append(f"| python-control `input_output_response` (nonlinear system, solver "
+                       f"{variant}) | {rate:.3e} | {e:.1e} | exact map of the input linear "
+                       f"between samples, {n} steps |")
         out.append("")
-        if mit_py:
-            out.append(f"padsim (RK4, as a run integrates) / python-control: **{rk4 / mit_py:.0f}×**;"
-                       f" padsim ZOH / python-control: **{zoh / mit_py:.0f}×**.")
-            out.append("")
+        for label, (rate, e, _) in mit_py.items():
+            variant = label.split("[", 1)[1].rstrip("]") if "[" in label else "default"
+            out.append(f"- padsim RK4 (as a run integrates) / python-control ({variant}, "
+                       f"relative error {e:.1e}): **{rk4 / rate:.0f}×**; padsim ZOH / it: "
+                       f"**{zoh / rate:.0f}×**.")
+        out.append("")
     if synth_rust and synth_py:
         out.append("**Ground synthesis**, one channel at 1 kHz, 2^25 samples: padsim "
                    f"(`synth_memory`, eq. 71, the multirate pyramid to 1e-6 Hz) "

@@ -51,7 +51,10 @@ fn main() {
     let mut synth = GroundSynth::new(&site, 1.0 / h, 1).expect("synthesis");
     let mut frames = vec![0.0; 6 * n];
     synth.fill(&mut frames);
-    let theta: Vec<f64> = frames.chunks_exact(6).map(|f| f[Channel::TiltX.index()]).collect();
+    let theta: Vec<f64> = frames
+        .chunks_exact(6)
+        .map(|f| f[Channel::TiltX.index()])
+        .collect();
     let accel_y: Vec<f64> = frames
         .chunks_exact(6)
         .map(|f| f[Channel::AccelY.index()])

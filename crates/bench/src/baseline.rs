@@ -136,7 +136,8 @@ impl BaselineFile {
         })?;
         if file.format != FORMAT {
             return Err(bad(format!(
-                "format `{}`, this padsim reads `{FORMAT}` (remake it with --update-baseline)",
+                "format `{}`, this padsim reads `{FORMAT}` (delete it and remake it with \
+                 --update-baseline)",
                 file.format
             )));
         }

@@ -196,6 +196,11 @@ fn json_differences(
                 }
             }
         }
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => {
+            for (i, (u, v)) in x.iter().zip(y).enumerate() {
+                json_differences(&format!("{prefix}[{i}]"), u, v, out);
+            }
+        }
         _ if a != b => out.push(format!("{prefix}: {a} → {b}")),
         _ => {}
     }
@@ -444,6 +449,163 @@ pub fn summary(c: &Comparison) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::baseline::BaselineFile;
+    use crate::engine::DesignResult;
+    use crate::setup::{Length, SEED};
+    use padsim_platforms::Design;
+    use padsim_testbench::Metric;
+
+    fn metric(name: &str, simulated: f64, std_error: f64, predicted: f64) -> Metric {
+        Metric {
+            name: name.into(),
+            unit: "arcsec".into(),
+            simulated,
+            std_error,
+            predicted: Some(predicted),
+        }
+    }
+
+    fn report(metrics: Vec<Metric>) -> BenchReport {
+        BenchReport {
+            length: Length::Short,
+            padsim_version: "0".into(),
+            git_revision: None,
+            seed: SEED,
+            runs: Length::Short.runs(),
+            designs: vec![DesignResult {
+                design: Design::default(),
+                scenario: "x.toml".into(),
+                step_s: 0.01,
+                integrator: "rk4".into(),
+                ground_rate_hz: 100.0,
+                metrics,
+                bands: Vec::new(),
+                timing: Vec::new(),
+            }],
+        }
+    }
+
+    fn two() -> Vec<Metric> {
+        vec![metric("a", 1.0, 0.1, 1.0), metric("b", 2.0, 0.2, 2.0)]
+    }
+
+    #[test]
+    fn an_identical_run_passes_and_nothing_moves() {
+        let r = report(two());
+        let c = compare(&r, &Section::of(&r), true);
+        assert!(c.passed(), "{}", summary(&c));
+        assert!(c.moved().is_empty());
+        assert_eq!(c.tolerances.simulated_compared, 2);
+        assert_eq!(c.checks.len(), 4);
+    }
+
+    #[test]
+    fn a_value_beyond_k_combined_errors_fails_and_one_within_passes() {
+        let base = Section::of(&report(two()));
+        let k = Tolerances::for_count(2).k;
+        // |Δ| = k·√(0.1² + 0.1²) ± a little.
+        let edge = k * (0.02f64).sqrt();
+        for (delta, pass) in [(0.99 * edge, true), (1.01 * edge, false)] {
+            let mut m = two();
+            m[0].simulated += delta;
+            let c = compare(&report(m), &base, true);
+            assert_eq!(c.passed(), pass, "{delta}: {}", summary(&c));
+            assert_eq!(c.moved().len(), 1);
+        }
+    }
+
+    #[test]
+    fn predictions_are_held_to_1e_9_relative() {
+        let base = Section::of(&report(two()));
+        for (rel, pass) in [(5e-10, true), (2e-9, false)] {
+            let mut m = two();
+            m[1].predicted = Some(2.0 * (1.0 + rel));
+            let c = compare(&report(m), &base, true);
+            assert_eq!(c.passed(), pass, "{rel}: {}", summary(&c));
+            let f = c.failures();
+            assert!(
+                f.iter()
+                    .all(|x| x.quantity == Quantity::Predicted && x.metric == "b")
+            );
+        }
+    }
+
+    #[test]
+    fn missing_metrics_designs_and_other_setups_fail() {
+        let full = report(two());
+        let base = Section::of(&full);
+        let c = compare(&report(vec![two().remove(0)]), &base, true);
+        assert!(!c.passed());
+        assert!(
+            c.failures()
+                .iter()
+                .any(|x| x.metric == "b" && x.new.is_none())
+        );
+        let mut other = full.clone();
+        other.designs[0].design = Design::named("bare-floor").unwrap();
+        let c = compare(&other, &base, true);
+        assert!(
+            c.problems
+                .iter()
+                .any(|p| p.contains("`bare-floor` has no baseline"))
+        );
+        assert!(
+            c.problems
+                .iter()
+                .any(|p| p.contains("`mit-level-vial`, which the bench did not run"))
+        );
+        assert!(compare(&other, &base, false).problems.len() == 1);
+        let mut longer = full.clone();
+        longer.runs[0].duration_s += 1.0;
+        let c = compare(&longer, &base, true);
+        assert!(
+            c.problems
+                .iter()
+                .any(|p| p.contains("runs[0].duration_s: 4000.0 → 4001.0")),
+            "{:?}",
+            c.problems
+        );
+    }
+
+    #[test]
+    fn a_changed_parameter_is_noted() {
+        let base = Section::of(&report(two()));
+        let mut r = report(two());
+        if let Design::MitLevelVial(p) = &mut r.designs[0].design {
+            p.loop_gain_per_s = 0.05;
+        }
+        let c = compare(&r, &base, true);
+        assert!(c.passed());
+        assert!(
+            c.notes[0].contains("platform.params.loop_gain_per_s: 0.04135 → 0.05"),
+            "{:?}",
+            c.notes
+        );
+    }
+
+    #[test]
+    fn the_baseline_file_round_trips_exactly() {
+        let r = report(vec![metric(
+            "a",
+            0.1 + 0.2,
+            1.0 / 3.0,
+            std::f64::consts::PI,
+        )]);
+        let mut f = BaselineFile::new();
+        f.update(&r);
+        let path =
+            std::env::temp_dir().join(format!("padsim-bench-rt-{}.json", std::process::id()));
+        std::fs::write(&path, f.to_text()).unwrap();
+        let back = BaselineFile::load(&path).unwrap().unwrap();
+        let _ = std::fs::remove_file(&path);
+        assert_eq!(back, f);
+        assert!(
+            compare(&r, back.section(Length::Short).unwrap(), true)
+                .moved()
+                .is_empty()
+        );
+        assert!(back.section(Length::Full).is_none());
+    }
 
     #[test]
     fn k_follows_the_number_of_comparisons() {

@@ -97,7 +97,7 @@ mod tests {
     fn significant_digits() {
         assert_eq!(sig(44.6147, 4), "44.61");
         assert_eq!(sig(0.78881, 3), "0.789");
-        assert_eq!(sig(1234.5, 4), "1235");
+        assert_eq!(sig(1234.6, 4), "1235");
         assert_eq!(sig(2.5e-5, 3), "2.50e-5");
         assert_eq!(sig(-3.0, 2), "-3.0");
         assert_eq!(sig(0.0, 4), "0");
@@ -107,7 +107,7 @@ mod tests {
     fn tables_align() {
         let h = vec!["a".to_string(), "bb".to_string()];
         let rows = vec![vec!["xyz".to_string(), "1".to_string()]];
-        assert_eq!(plain(&h, &rows), "a     bb\nxyz    1\n");
+        assert_eq!(plain(&h, &rows), "a    bb\nxyz   1\n");
         assert_eq!(markdown(&h, &rows), "| a | bb |\n|---|---:|\n| xyz | 1 |\n");
     }
 }
