@@ -73,6 +73,18 @@ fn the_short_design_bench_passes_on_its_committed_baseline() {
     assert!(c.moved().is_empty(), "{:?}", c.moved());
 }
 
+/// One design on one thread gives the same bits as the whole bench on the default pool.
+#[test]
+fn the_bench_is_bit_identical_whatever_the_thread_count() {
+    let mut config = BenchConfig::new(Length::Short, root().join("scenarios"));
+    config.designs = vec!["bare-floor".into()];
+    config.threads = 1;
+    let one = padsim_bench::run(&config, &NoProgress).unwrap();
+    let all = short().design("bare-floor").unwrap();
+    assert_eq!(one.designs[0].metrics, all.metrics);
+    assert_eq!(one.designs[0].bands, all.bands);
+}
+
 /// `∫ g(f) df` over `[f1, f2]` (`f1` may be 0: from 1e-12 Hz) by the trapezoid rule in `ln f`,
 /// 400 points per decade.
 fn log_integral(f1: f64, f2: f64, g: impl Fn(f64) -> f64) -> f64 {

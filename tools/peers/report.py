@@ -24,6 +24,7 @@ def best(table, key, value):
 def main():
     results, readme, machine = sys.argv[1], sys.argv[2], sys.argv[3]
     pad, c, cerr, py, pyerr = {}, {}, {}, {}, {}
+    pad_med, c_med = {}, {}
     mit, mit_err, mit_py = {}, {}, {}
     synth_rust, synth_py = 0.0, 0.0
     versions = ""
@@ -38,8 +39,10 @@ def main():
             versions = line[2:].strip()
         elif f[0] == "padsim" and len(f) == 5 and f[1].isdigit():
             best(pad, (int(f[1]), f[4]), float(f[3]))
+            pad_med.setdefault((int(f[1]), f[4]), []).append(float(f[2]))
         elif f[0] == "c" and len(f) == 7:
             best(c, int(f[1]), float(f[3]))
+            c_med.setdefault(int(f[1]), []).append(float(f[2]))
             cerr[int(f[1])] = (float(f[5]), float(f[6]))
         elif f[0] == "py" and len(f) == 6:
             best(py, (int(f[1]), f[4]), float(f[3]))
@@ -67,10 +70,11 @@ def main():
                "white input, dt = 1e-3 s; best steps/s over all rounds; padsim through "
                "`Simulator::run_inputs`, the whole simulator API):")
     out.append("")
-    out.append("| n | padsim ZOH | padsim RK4 (P4 matrix) | C ZOH simd4 -O3 | padsim ZOH / C | "
+    out.append("| n | padsim ZOH | padsim RK4 (P4 matrix) | C ZOH simd4 -O3 | padsim ZOH / C (best) | "
+               "(medians) | "
                "max\\|dy\\| padsim vs C | scipy lsim | padsim / lsim | control.forced_response "
                "| padsim / forced_response | lsim, forced_response err vs exact FOH |")
-    out.append("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    out.append("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for n in (4, 8, 16):
         z = pad.get((n, "zoh"), 0.0)
         r = pad.get((n, "rk4-matrix"), 0.0)
@@ -78,8 +82,11 @@ def main():
         ls = py.get((n, "scipy.signal.lsim"), 0.0)
         fr = py.get((n, "control.forced_response"), 0.0)
         dy, ymax = cerr.get(n, (float("nan"), float("nan")))
+        med = lambda v: sorted(v)[len(v) // 2] if v else 0.0  # noqa: E731
+        zm, cm = med(pad_med.get((n, "zoh"), [])), med(c_med.get(n, []))
         out.append(
             f"| {n} | {z:.3e} | {r:.3e} | {cz:.3e} | **{z / cz if cz else 0:.2f}** | "
+            f"{zm / cm if cm else 0:.2f} | "
             f"{dy:.1e} (of {ymax:.1f}) | {ls:.3e} | **{z / ls if ls else 0:.0f}×** | {fr:.3e} | "
             f"**{z / fr if fr else 0:.0f}×** | "
             f"{pyerr.get((n, 'scipy.signal.lsim'), float('nan')):.1e}, "
