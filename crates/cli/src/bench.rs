@@ -45,8 +45,9 @@ pub enum BenchWhat {
 /// Arguments of `padsim bench designs`.
 #[derive(Debug, Args)]
 pub struct DesignsArgs {
-    /// The shortened bench (well under a minute; what CI runs): 1-hour runs, drift test at
-    /// tau = 10 s and 30 s only; compared with the baseline's `short` section.
+    /// The shortened bench (well under a minute; what CI runs): 3000 s of warm-up, then 1000 s
+    /// of the gyro (drift test at tau = 10 s and 30 s only) and 3300 s of the accelerometer;
+    /// compared with the baseline's `short` section.
     #[arg(long)]
     pub short: bool,
     /// Rewrite this length's section of the baseline file from this run (atomically) and list
