@@ -11,6 +11,7 @@ mod e2e {
     pub mod batch;
     pub mod broken_scenarios;
     pub mod budget;
+    pub mod design_bench;
     pub mod drift_test;
     pub mod gyro_accel_servo;
     pub mod hardening;

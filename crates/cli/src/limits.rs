@@ -321,6 +321,23 @@ pub fn estimate(cmd: &Command) -> Option<(&'static str, Estimate)> {
                 ..Estimate::default()
             },
         )),
+        Command::Bench(a) => match &a.what {
+            crate::bench::BenchWhat::Designs(d) => Some((
+                "padsim bench designs",
+                Estimate {
+                    outputs: [&d.json, &d.markdown]
+                        .into_iter()
+                        .flatten()
+                        .map(|p| (p.clone(), REPORT_BYTES))
+                        .chain(d.update_baseline.then(|| (d.baseline.clone(), REPORT_BYTES)))
+                        .collect(),
+                    memory_bytes: RUN_MEMORY * 8,
+                    // The full bench: fourteen runs of up to 12 simulated hours.
+                    run_time_s: if d.short { 60.0 } else { 600.0 },
+                    basis: String::new(),
+                },
+            )),
+        },
         Command::Validate(_) | Command::Dump(_) | Command::ListPsds | Command::List { .. } => None,
     }
 }
