@@ -128,6 +128,12 @@ pub struct PlatformBuild {
     /// process (their ports stay driven, their share is zero) — for a noise budget's runs with
     /// one source on.
     pub only: Option<Vec<String>>,
+    /// The stages added so far, each named with the motion of what it carries, bottom up
+    /// ([`PlatformBuild::stage`]); the ground is not listed (its motion is
+    /// [`PlatformBuild::ground`]). The last is the top stage. For run logs (a frame per stage).
+    pub stages: Vec<(String, Motion)>,
+    /// The ground's motion.
+    pub ground: Motion,
     specific_force: Option<PortRef>,
 }
 
@@ -144,8 +150,18 @@ impl PlatformBuild {
             constants: Vec::new(),
             disturbances: Vec::new(),
             only: None,
+            stages: Vec::new(),
+            ground: top,
             specific_force: None,
         }
+    }
+
+    /// Record a stage named `name` carrying a body of motion `motion` (in
+    /// [`PlatformBuild::stages`]) and return the motion: a stage builder ends with
+    /// `Ok(pb.stage(name, motion))`.
+    pub fn stage(&mut self, name: &str, motion: Motion) -> Motion {
+        self.stages.push((name.to_string(), motion));
+        motion
     }
 
     /// Feed the constant vector `values` into `to.in_port`, as the exported input `name`

@@ -22,6 +22,9 @@
 //! - [`budget()`] ([`Budget`]): each source's share of each metric, per Table I band and in
 //!   total, from the frequency domain; `run.sources` runs the time-domain side.
 //!   [`budget_with_spectra`] adds each share's spectrum ([`BudgetSpectra`]).
+//! - Run logs: [`run_logged`] feeds a [`RunLog`] sink every channel of the run's
+//!   [`LogLayout`] ([`runlog`]: topics named by stage and port, fields with units, frames) at
+//!   its rate, and the run's events; the MCAP encoding is `padsim-log`'s.
 //! - For figures and other consumers: [`run_observed`] hands a [`SignalObserver`] the signals
 //!   it names after every measured step (the report unchanged); [`ground_response`] is the
 //!   linearised diagram's response from a ground channel to a signal; [`predicted_bands`] the
@@ -57,6 +60,7 @@ pub mod predict;
 pub mod procedure;
 pub mod report;
 mod run;
+pub mod runlog;
 pub mod spec;
 pub mod stats;
 
@@ -66,15 +70,20 @@ pub use instrument::{
     Instrument, InstrumentDef, MILLIDEG_PER_HR_RAD_S, quiet_gyro,
 };
 pub use procedure::{Estimator, Procedure, ProcedureDef, RunGeometry, Signal};
-pub use report::{BandRow, BandTable, Metric, Prediction, RunMetadata, RunReport};
+pub use report::{BandRow, BandTable, Metric, Prediction, RunMetadata, RunReport, git_revision};
+pub use runlog::{
+    EventLevel, LogChannel, LogField, LogFrame, LogKind, LogLayout, RunLog, log_diagram,
+    log_layout,
+};
 pub use run::{
     DesignPrediction, FullSpectrum, LinearView, PROGRESS_INTERVAL_STEPS, Prepared, SignalObserver,
     Source, band_table, build_diagram, check_before_run, ground_full_spectra, ground_response,
-    is_linear, linear_view, predict, predicted_bands, prepare, run, run_observed,
+    is_linear, linear_view, predict, predicted_bands, prepare, run, run_logged, run_observed,
     run_with_progress,
 };
 pub use spec::{
-    ChannelOverride, ChannelOverrides, IntegratorName, LogSpec, RunSettings, RunSpec, SiteSpec,
+    ChannelOverride, ChannelOverrides, IntegratorName, LogChannelSpec, LogSpec, MCAP_MAX_SPAN_NS,
+    RunSettings, RunSpec, SiteSpec,
 };
 pub use stats::{BatchedMoments, RunningMoments};
 
@@ -111,6 +120,14 @@ pub enum TestbenchError {
     /// The site or its ground synthesis.
     #[error("site: {0}")]
     Ground(padsim_ground::GroundError),
+    /// The run was stopped before its end (a signal, or its log could not be written).
+    #[error("stopped at t = {t_s} s (step {step}) before the end of the run")]
+    Interrupted {
+        /// Steps done.
+        step: u64,
+        /// Simulated time reached (s).
+        t_s: f64,
+    },
 }
 
 impl From<padsim_ground::GroundError> for TestbenchError {

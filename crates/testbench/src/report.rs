@@ -3,6 +3,12 @@
 
 use serde::{Deserialize, Serialize};
 
+/// The git revision padsim was built from: the `PADSIM_GIT_REVISION` variable at build time,
+/// if set (reports and run logs carry it).
+pub fn git_revision() -> Option<&'static str> {
+    option_env!("PADSIM_GIT_REVISION")
+}
+
 /// One figure of merit of a run, the shape every later stage reads (docs/ARCHITECTURE.md, "A metric").
 ///
 /// - `simulated`: the value measured on the time-domain run.

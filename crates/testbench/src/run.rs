@@ -2,6 +2,7 @@
 //! [`predict`]ion of the same diagram, and the checks before a run ([`check_before_run`]).
 
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use padsim_dynamics::{
     Complex, Integrator, NoiseProcess, Observer, SignalView, SimOptions, frequency_response,
@@ -20,6 +21,7 @@ use crate::predict::{
     fold_frequency, sinc2,
 };
 use crate::procedure::{Estimator, RunGeometry, Signal};
+use crate::runlog::{EventLevel, LogTaps, RunLog};
 use crate::report::{BandRow, BandTable, Metric, Prediction, RunMetadata, RunReport};
 use crate::spec::{RunSpec, bad};
 
@@ -539,6 +541,7 @@ pub fn check_before_run(spec: &RunSpec) -> Result<(), TestbenchError> {
     for r in spec.runs() {
         check_one(&r)?;
     }
+    crate::runlog::check_log_channels(spec)?;
     Ok(())
 }
 
@@ -652,13 +655,7 @@ pub fn prepare(spec: &RunSpec) -> Result<Prepared, TestbenchError> {
     let site = spec.site()?;
     let s = &spec.run;
     let synth = GroundSynth::new(&site, s.ground_rate_hz, s.seed)?;
-    let n_total = (s.duration_s / s.step_s).round() as u64;
-    let n_warm = (s.warmup_s / s.step_s).round() as u64;
-    let geometry = RunGeometry {
-        step_s: s.step_s,
-        warmup_steps: n_warm,
-        measured_steps: n_total - n_warm,
-    };
+    let geometry = crate::runlog::geometry_of(spec);
     let estimators: Vec<Box<dyn Estimator>> = spec
         .procedure
         .iter()
@@ -736,15 +733,23 @@ impl Observer for TappedObserver<'_> {
     }
 }
 
-/// The steps of a run in chunks of [`PROGRESS_INTERVAL_STEPS`], `progress` called after each.
+/// The steps of a run in chunks of [`PROGRESS_INTERVAL_STEPS`], `progress` called after each;
+/// `stop` is looked at between chunks.
 fn drive(
     sim: &mut padsim_dynamics::Simulator,
     n_total: u64,
     obs: &mut impl Observer,
     progress: &(dyn Fn(u64, u64) + Sync),
+    stop: Option<&AtomicBool>,
 ) -> Result<(), TestbenchError> {
     let mut done = 0u64;
     while done < n_total {
+        if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+            return Err(TestbenchError::Interrupted {
+                step: done,
+                t_s: sim.time_s(),
+            });
+        }
         let chunk = PROGRESS_INTERVAL_STEPS.min(n_total - done);
         sim.run_steps(chunk, obs)?;
         done += chunk;
@@ -776,6 +781,59 @@ pub fn run_observed(
     progress: &(dyn Fn(u64, u64) + Sync),
     extra: &mut dyn SignalObserver,
 ) -> Result<RunReport, TestbenchError> {
+    run_inner(spec, progress, extra, None, None)
+}
+
+/// [`run_with_progress`] with a run log: the diagram built with every port the log reads
+/// exported ([`crate::log_diagram`]), `log` told the layout ([`RunLog::begin`]), then fed
+/// each channel at its due steps — warm-up included — and the events (the start, the warm-up's
+/// end, a design without prediction). The log only observes: the report is bit-identical to
+/// [`run`]'s. `stop` (a signal handler's flag, or the log's own on a write failure) is looked at
+/// every [`PROGRESS_INTERVAL_STEPS`] steps: once set, the run ends with
+/// [`TestbenchError::Interrupted`].
+///
+/// # Errors
+/// As [`run`]; [`TestbenchError::Interrupted`].
+pub fn run_logged(
+    spec: &RunSpec,
+    progress: &(dyn Fn(u64, u64) + Sync),
+    log: &mut dyn RunLog,
+    stop: &AtomicBool,
+) -> Result<RunReport, TestbenchError> {
+    run_inner(spec, progress, &mut NoSignals, Some(log), Some(stop))
+}
+
+/// [`EstimatorObserver`] plus a run log.
+struct LoggedObserver<'a> {
+    inner: EstimatorObserver,
+    taps: LogTaps,
+    log: &'a mut dyn RunLog,
+    warmup_steps: u64,
+}
+
+impl Observer for LoggedObserver<'_> {
+    #[inline]
+    fn observe(&mut self, t_s: f64, step: u64, outputs: &SignalView) {
+        self.inner.observe(t_s, step, outputs);
+        self.taps
+            .observe(step, outputs, &self.inner.estimators, &mut *self.log);
+        if step == self.warmup_steps {
+            self.log.event(
+                step,
+                EventLevel::Info,
+                &format!("warm-up ended at {t_s} s: the statistics start"),
+            );
+        }
+    }
+}
+
+fn run_inner(
+    spec: &RunSpec,
+    progress: &(dyn Fn(u64, u64) + Sync),
+    extra: &mut dyn SignalObserver,
+    log: Option<&mut dyn RunLog>,
+    stop: Option<&AtomicBool>,
+) -> Result<RunReport, TestbenchError> {
     let spec = &spec.with_platform(spec.platform.clone());
     check_before_run(spec)?;
     let Prepared {
@@ -786,7 +844,13 @@ pub fn run_observed(
         pred,
     } = prepare(spec)?;
     let s = &spec.run;
-    let platform = build_diagram(spec, GroundEntry::Stream)?;
+    let (platform, layout) = match log {
+        Some(_) => {
+            let (pd, layout) = crate::runlog::log_diagram(spec)?;
+            (pd, Some(layout))
+        }
+        None => (build_diagram(spec, GroundEntry::Stream)?, None),
+    };
     let diagram = &platform.diagram;
     let n_total = geometry.warmup_steps + geometry.measured_steps;
     let n_warm = geometry.warmup_steps;
@@ -821,8 +885,40 @@ pub fn run_observed(
         extra_taps.push((idx, el));
     }
     let mut obs = EstimatorObserver { taps, estimators };
-    if extra_taps.is_empty() {
-        drive(&mut sim, n_total, &mut obs, progress)?;
+    if let (Some(log), Some(layout)) = (log, layout.as_ref()) {
+        log.begin(layout);
+        log.event(
+            0,
+            EventLevel::Info,
+            &format!(
+                "run started: design `{}` with instrument `{}` on site `{}`, seed {}, {} s at step {} s \
+                 ({} s of warm-up)",
+                spec.platform.name(),
+                spec.instrument.name(),
+                site.name(),
+                s.seed,
+                n_total as f64 * s.step_s,
+                s.step_s,
+                n_warm as f64 * s.step_s
+            ),
+        );
+        if !spec.platform.is_linear() || !is_linear(spec) {
+            log.event(
+                0,
+                EventLevel::Warning,
+                "the diagram is not linear: metrics that need a linear diagram have no prediction",
+            );
+        }
+        let mut logged = LoggedObserver {
+            inner: obs,
+            taps: LogTaps::new(layout),
+            log,
+            warmup_steps: n_warm,
+        };
+        drive(&mut sim, n_total, &mut logged, progress, stop)?;
+        obs = logged.inner;
+    } else if extra_taps.is_empty() {
+        drive(&mut sim, n_total, &mut obs, progress, stop)?;
     } else {
         let mut tapped = TappedObserver {
             inner: obs,
@@ -831,7 +927,7 @@ pub fn run_observed(
             taps: extra_taps,
             warmup_steps: n_warm,
         };
-        drive(&mut sim, n_total, &mut tapped, progress)?;
+        drive(&mut sim, n_total, &mut tapped, progress, stop)?;
         obs = tapped.inner;
     }
     let measured_s = geometry.measured_s();
@@ -915,7 +1011,7 @@ pub fn run_observed(
         bands,
         metadata: RunMetadata {
             padsim_version: env!("CARGO_PKG_VERSION").to_string(),
-            git_revision: option_env!("PADSIM_GIT_REVISION").map(str::to_string),
+            git_revision: crate::report::git_revision().map(str::to_string),
             design: spec.platform.name().to_string(),
             site: site.name().to_string(),
             seed: s.seed,

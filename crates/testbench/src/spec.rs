@@ -1,7 +1,7 @@
 //! What to run: [`RunSpec`] — the scenario schema. Its tables are `[run]` ([`RunSettings`]),
 //! `[site]` ([`SiteSpec`]), `[platform]` (a `padsim_platforms::Design`), `[[compare]]` (more
 //! designs on the same ground), `[instrument]` ([`Instrument`]), `[[procedure]]`
-//! ([`Procedure`]) and `[log]` ([`LogSpec`]); plain serde structs with documented defaults,
+//! ([`Procedure`]) and `[log]` ([`LogSpec`], [`LogChannelSpec`]); plain serde structs with documented defaults,
 //! unknown keys are errors.
 
 use std::path::PathBuf;
@@ -311,13 +311,145 @@ impl SiteSpec {
     }
 }
 
-/// `[log]`: reserved for MCAP run logs (not written yet). Accepted and validated so that
-/// scenarios written for the logging stage stay valid.
+/// `[log.channels."TOPIC"]`: one channel's override of `[log]`'s defaults.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
+pub struct LogChannelSpec {
+    /// Message rate (Hz), > 0: every `round(1/(rate_hz·step_s))`-th step, at least every step.
+    /// Default: the channel kind's default (`[log]`'s `rate_hz`, `scene_rate_hz`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rate_hz: Option<f64>,
+    /// The channel left out of the log.
+    pub off: bool,
+}
+
+/// `[log]`: the MCAP run log (`run.mcap` beside `report.json`, for Foxglove; docs/logging.md).
+/// Every channel is a topic named by stage and port (`/platform/error_angle`); its rate is
+/// `rate_hz` unless `[log.channels."TOPIC"]` says otherwise.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct LogSpec {
-    /// Whether to write `run.mcap`. Default false; `true` is refused until logging exists.
+    /// Whether `padsim run -o DIR` (and `padsim batch`) write the log. Default true.
     pub enabled: bool,
+    /// Default message rate of the signal channels and of the frame transforms `/tf` (Hz), > 0.
+    /// Default 1 Hz: a day's run is 86 400 points a channel, which Foxglove's plots draw
+    /// smoothly (the platform's modes are below 0.1 Hz; raise a channel's rate to see faster
+    /// content). A rate is realised as every `round(1/(rate_hz·step_s))`-th step (at least
+    /// every step); each channel's metadata gives the rate realised.
+    pub rate_hz: f64,
+    /// Rate of the 3D scene `/scene` (the plate and the instrument, re-sent so that a seek
+    /// finds it) (Hz), > 0. Default 1/60 Hz.
+    pub scene_rate_hz: f64,
+    /// Also log every block output port of the diagram (sensor outputs, controller signals:
+    /// `/vial_x/indicated_tilt`, `/active/torque_cmd_x/y`, …), beside the ground, each stage, the
+    /// platform, the instrument and the procedures. Each exported port is one more output the
+    /// simulator computes at every step. Default true.
+    pub block_ports: bool,
+    /// Factor on every angle in the 3D scene's frame transforms, > 0 (arcseconds are invisible
+    /// at scale 1). Default 36 000: 0.1 arcsec shows as 1 degree. The plotted channels are not
+    /// scaled.
+    pub exaggeration: f64,
+    /// Log time of the run's start (ns): log time = `epoch_ns` + simulated time / `time_scale`.
+    /// Default 0 (log time is simulated time).
+    pub epoch_ns: u64,
+    /// Simulated seconds per second of log time, ≥ 1. Default 1. MCAP readers take at most
+    /// 0.9·2⁵³ ns (≈ 94 days) of log time: a longer run is refused unless a coarser time
+    /// (`time_scale` > 1) brings it under; the plots' time axis is then simulated time divided
+    /// by `time_scale`.
+    pub time_scale: f64,
+    /// Simulated time between two crash-safe points (s), > 0: the current chunk is closed
+    /// (flushed to the file) at least this often, so a killed run loses at most that much. The
+    /// chunk boundaries depend on simulated time only (the file's bytes do not depend on the
+    /// machine's speed); should a chunk stay open for more than `flush_wall_s` of wall time,
+    /// it is closed then as well. Default 60 s.
+    pub chunk_s: f64,
+    /// Longest wall time a chunk may stay open (s), > 0. Default 5 s.
+    pub flush_wall_s: f64,
+    /// Per-channel overrides, keyed by topic (`[log.channels."/platform/error_angle"]`). Default
+    /// none.
+    pub channels: std::collections::BTreeMap<String, LogChannelSpec>,
+}
+
+impl Default for LogSpec {
+    fn default() -> Self {
+        LogSpec {
+            enabled: true,
+            rate_hz: 1.0,
+            scene_rate_hz: 1.0 / 60.0,
+            block_ports: true,
+            exaggeration: 36_000.0,
+            epoch_ns: 0,
+            time_scale: 1.0,
+            chunk_s: 60.0,
+            flush_wall_s: 5.0,
+            channels: std::collections::BTreeMap::new(),
+        }
+    }
+}
+
+/// The longest span of log time MCAP readers accept (ns): 0.9·2⁵³.
+pub const MCAP_MAX_SPAN_NS: f64 = 0.9 * 9_007_199_254_740_992.0;
+
+impl LogSpec {
+    /// Static checks of `[log]` for a run of `duration_s` (the topics of `log.channels` are
+    /// checked against the diagram in [`crate::check_before_run`]).
+    ///
+    /// # Errors
+    /// The first bad value, naming its key; a run whose log time would exceed
+    /// [`MCAP_MAX_SPAN_NS`].
+    pub fn validate(&self, duration_s: f64) -> Result<(), TestbenchError> {
+        let positive = |key: &str, v: f64, unit: &str| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(bad(key, format!("must be finite and > 0 ({unit}), got {v}")))
+            }
+        };
+        positive("log.rate_hz", self.rate_hz, "Hz")?;
+        positive("log.scene_rate_hz", self.scene_rate_hz, "Hz")?;
+        positive("log.exaggeration", self.exaggeration, "a factor")?;
+        positive("log.chunk_s", self.chunk_s, "s")?;
+        positive("log.flush_wall_s", self.flush_wall_s, "s")?;
+        if !(self.time_scale.is_finite() && self.time_scale >= 1.0) {
+            return Err(bad(
+                "log.time_scale",
+                format!(
+                    "must be finite and >= 1 (simulated s per log s), got {}",
+                    self.time_scale
+                ),
+            ));
+        }
+        for (topic, c) in &self.channels {
+            if let Some(r) = c.rate_hz {
+                positive(&format!("log.channels.\"{topic}\".rate_hz"), r, "Hz")?;
+            }
+        }
+        if self.enabled {
+            let span_ns = duration_s * 1e9 / self.time_scale;
+            if span_ns > MCAP_MAX_SPAN_NS {
+                let need = (duration_s * 1e9 / MCAP_MAX_SPAN_NS).ceil();
+                return Err(bad(
+                    "run.duration_s",
+                    format!(
+                        "{duration_s} s is {:.1} days of log time at log.time_scale = {}; MCAP \
+                         readers take at most 0.9·2^53 ns ({:.1} days): set log.time_scale >= \
+                         {need} (a coarser log time) or log.enabled = false",
+                        span_ns / 86_400e9,
+                        self.time_scale,
+                        MCAP_MAX_SPAN_NS / 86_400e9
+                    ),
+                ));
+            }
+            let end_ns = self.epoch_ns as f64 + span_ns;
+            if end_ns > u64::MAX as f64 {
+                return Err(bad(
+                    "log.epoch_ns",
+                    format!("{} plus the run's log time overflows 64 bits", self.epoch_ns),
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Everything [`crate::run`] needs: one scenario.
@@ -534,12 +666,7 @@ impl RunSpec {
                 ));
             }
         }
-        if self.log.enabled {
-            return Err(bad(
-                "log.enabled",
-                "MCAP logging is not built yet: set it to false or leave it out".into(),
-            ));
-        }
+        self.log.validate(s.duration_s)?;
         Ok(())
     }
 }

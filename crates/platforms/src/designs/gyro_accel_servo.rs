@@ -658,11 +658,12 @@ pub fn build_stage(
         );
     }
     let at = |port| PortRef { block: drive, port };
-    Ok(Motion {
+    let motion = Motion {
         attitude: at(dp::ATTITUDE),
         rate: at(dp::RATE),
         accel: at(dp::ACCEL),
-    })
+    };
+    Ok(pb.stage(prefix, motion))
 }
 
 impl GyroAccelServoParams {

@@ -249,11 +249,12 @@ pub fn build_stage(
         b.connect(d, "rate", drive, rate_in);
     }
     let at = |port| PortRef { block: drive, port };
-    Ok(Motion {
+    let motion = Motion {
         attitude: at(drive_ports::ATTITUDE),
         rate: at(drive_ports::RATE),
         accel: at(drive_ports::ACCEL),
-    })
+    };
+    Ok(pb.stage("mit", motion))
 }
 
 impl DesignDef for MitLevelVialParams {

@@ -878,11 +878,12 @@ pub fn build_stage(
         }
     }
     let at = |port| PortRef { block: s, port };
-    Ok(Motion {
+    let motion = Motion {
         attitude: at(ATTITUDE),
         rate: at(RATE),
         accel: at(ACCEL),
-    })
+    };
+    Ok(pb.stage(prefix, motion))
 }
 
 impl DesignDef for PassiveInertiaParams {

@@ -156,6 +156,12 @@ impl Estimator for DriftFilterEstimator {
     fn weight(&self, f_hz: f64) -> Option<f64> {
         Some(self.power_response(f_hz))
     }
+    fn trace(&self) -> Option<f64> {
+        Some(self.y)
+    }
+    fn trace_what(&self) -> &'static str {
+        "the drift-test filter's output (the filtered indicated error)"
+    }
 }
 
 #[cfg(test)]

@@ -136,6 +136,17 @@ pub trait Estimator: Send {
     fn additive(&self) -> bool {
         true
     }
+    /// What a run log shows of the estimator after each step (SI), `None` while it has
+    /// nothing to show: by default the metric so far (its value over the measured steps up to
+    /// this one, once it is finite); a filter shows its output.
+    fn trace(&self) -> Option<f64> {
+        let (v, _) = self.simulated();
+        v.is_finite().then_some(v)
+    }
+    /// What [`Estimator::trace`] is, for a log channel's description.
+    fn trace_what(&self) -> &'static str {
+        "the metric so far (over the measured steps up to this one)"
+    }
     /// The estimator's spectral weight `w(f)` on its signal, without the finite-run part, for
     /// full-spectrum predictions and band tables: the metric's mean square over an infinitely
     /// long run is `∫ S(f) w(f) df`. `None` where there is none.
