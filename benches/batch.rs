@@ -41,7 +41,7 @@ fn batch(c: &mut Criterion) {
         g.bench_function(format!("j{jobs}"), |b| {
             b.iter(|| {
                 let progress = BatchProgress::new(runs.len(), 0, 0, true);
-                let results = execute(&runs, jobs, &progress, &|_, r| r).unwrap();
+                let results = execute(&runs, jobs, &progress, None, &|_, r| r).unwrap();
                 assert!(results.iter().all(Result::is_ok));
                 results
             })

@@ -360,14 +360,43 @@ fn human_time(s: f64) -> String {
     }
 }
 
-/// Run one planned run: each of its designs in turn ([`padsim_testbench::run_with_progress`]),
-/// into its report; an error is one line naming the design.
-pub fn run_one(r: &PlannedRun, progress: &BatchProgress) -> Result<ScenarioReport, String> {
+/// Where a batch's run logs go: `DIR/<run id>/` (each run's `run.mcap`, where its `[log]`
+/// is on), and the stop flag of the batch's signal handlers.
+#[derive(Debug)]
+pub struct BatchLogs<'a> {
+    /// The batch's output folder.
+    pub out: &'a Path,
+    /// The signal handlers (SIGINT, SIGTERM: runs in progress stop, their logs finished).
+    pub signals: &'a crate::runlog::StopSignals,
+}
+
+/// Run one planned run: each of its designs in turn ([`padsim_testbench::run_with_progress`],
+/// or with its run log under `logs.out/<run id>/` where its `[log]` is on), into its report;
+/// an error is one line naming the design.
+pub fn run_one(
+    r: &PlannedRun,
+    progress: &BatchProgress,
+    logs: Option<&BatchLogs>,
+) -> Result<ScenarioReport, String> {
     let planned = r.simulated_ms();
     let added = AtomicU64::new(0);
     let mut reports = Vec::new();
     let mut result = Ok(());
-    for sub in r.run.spec.runs() {
+    let targets = match logs {
+        Some(l) if r.run.spec.log.enabled => {
+            let dir = l.out.join(&r.run.id);
+            let source = crate::runlog::Source {
+                file: Some(&r.file),
+                run_id: Some(&r.run.id),
+            };
+            std::fs::create_dir_all(&dir)
+                .with_context(|| format!("cannot create folder {}", dir.display()))
+                .and_then(|()| crate::runlog::plan(&r.run.spec, &source, &dir))
+                .map_err(|e| crate::one_line(&e))?
+        }
+        _ => Vec::new(),
+    };
+    for (k, sub) in r.run.spec.runs().into_iter().enumerate() {
         let step_ms = sub.run.step_s * 1000.0;
         let reported = AtomicU64::new(0);
         let cb = |done: u64, _total: u64| {
@@ -377,7 +406,19 @@ pub fn run_one(r: &PlannedRun, progress: &BatchProgress) -> Result<ScenarioRepor
             added.fetch_add(inc, Ordering::Relaxed);
             progress.simulated(inc);
         };
-        match padsim_testbench::run_with_progress(&sub, &cb) {
+        let outcome = match (targets.get(k), logs) {
+            (Some(target), Some(l)) => crate::runlog::run_logged(
+                &sub,
+                target,
+                &cb,
+                &l.signals.flag(),
+                &|| l.signals.reason(),
+                None,
+            )
+            .map_err(|e| crate::one_line(&e)),
+            _ => padsim_testbench::run_with_progress(&sub, &cb).map_err(|e| e.to_string()),
+        };
+        match outcome {
             Ok(rep) => reports.push(rep),
             Err(e) => {
                 result = Err(format!("design `{}`: {}", sub.platform.name(), e).replace('\n', " "));
@@ -412,6 +453,7 @@ pub fn execute(
     runs: &[&PlannedRun],
     jobs: usize,
     progress: &BatchProgress,
+    logs: Option<&BatchLogs>,
     finish: &Finish<'_>,
 ) -> Result<Vec<Outcome>> {
     let pool = rayon::ThreadPoolBuilder::new()
@@ -422,7 +464,7 @@ pub fn execute(
     Ok(pool.install(|| {
         runs.par_iter()
             .with_max_len(1)
-            .map(|r| finish(r, run_one(r, progress)))
+            .map(|r| finish(r, run_one(r, progress, logs)))
             .collect()
     }))
 }
@@ -494,6 +536,20 @@ pub fn run(a: BatchArgs) -> Result<()> {
         .map(|(r, _)| *r)
         .collect();
     let resumed = selected.len() - pending.len();
+    // The logs of the runs to do must fit, before any starts.
+    let mut log_bytes = 0u64;
+    for r in pending.iter().filter(|r| r.run.spec.log.enabled) {
+        let source = crate::runlog::Source {
+            file: Some(&r.file),
+            run_id: Some(&r.run.id),
+        };
+        let targets = crate::runlog::plan(&r.run.spec, &source, &out.join(&r.run.id))
+            .with_context(|| format!("run `{}`", r.run.id))?;
+        log_bytes = log_bytes.saturating_add(targets.iter().map(|t| t.bytes).sum());
+    }
+    if log_bytes > 0 {
+        crate::runlog::check_space(&out, log_bytes, "the runs' logs")?;
+    }
     if !a.quiet {
         let shard_text = match &shard {
             Some((s, from)) => format!(", shard {}/{} ({from})", s.index, s.count),
@@ -533,7 +589,13 @@ pub fn run(a: BatchArgs) -> Result<()> {
         progress.run_done();
         outcome
     };
-    let results = execute(&pending, jobs, &progress, &finish)?;
+    let signals = crate::runlog::StopSignals::install()?;
+    let logs = BatchLogs {
+        out: &out,
+        signals: &signals,
+    };
+    let results = execute(&pending, jobs, &progress, Some(&logs), &finish)?;
+    drop(signals);
     progress.finish();
 
     let mut results = results.into_iter();

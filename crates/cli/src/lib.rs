@@ -38,6 +38,7 @@ pub mod paper;
 pub mod plot;
 pub mod psd;
 pub mod run;
+pub mod runlog;
 pub mod summary;
 pub mod synth;
 pub mod validate;

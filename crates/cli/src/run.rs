@@ -24,6 +24,11 @@ pub struct RunArgs {
     /// Override run.duration_s (s), e.g. for a shortened run of a shipped scenario.
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub duration_s: Option<f64>,
+    /// Beside each run log, also write its signal messages' values as logged, one JSON line
+    /// each (`DIR/run.values.jsonl`), for `tools/check-mcap` to compare with what Foxglove's
+    /// decoders read from the file.
+    #[arg(long)]
+    pub log_values: bool,
     /// The figures written beside the report.
     #[command(flatten)]
     pub plots: crate::plot::RunPlotArgs,
@@ -131,6 +136,26 @@ pub fn run(a: RunArgs) -> Result<()> {
         None => None,
     };
     let runs = spec.runs();
+    let source = crate::runlog::Source {
+        file: a.file.as_deref(),
+        run_id: None,
+    };
+    let logs = match &out {
+        Some(dir) => {
+            let logs = crate::runlog::plan(&spec, &source, dir)?;
+            let bytes: u64 = logs.iter().map(|l| l.bytes).sum();
+            if !logs.is_empty() {
+                crate::runlog::check_space(dir, bytes, "the run log(s)")?;
+            }
+            logs
+        }
+        None => Vec::new(),
+    };
+    let signals = if logs.is_empty() {
+        None
+    } else {
+        Some(crate::runlog::StopSignals::install()?)
+    };
     let names: Vec<&str> = runs.iter().map(|r| r.platform.name()).collect();
     let s = &spec.run;
     eprintln!(
@@ -150,16 +175,36 @@ pub fn run(a: RunArgs) -> Result<()> {
     let bar = crate::progress_bar(total_steps, "simulating");
     let reports: Vec<RunReport> = runs
         .par_iter()
-        .map(|r| {
+        .enumerate()
+        .map(|(k, r)| {
             let reported = AtomicU64::new(0);
             let progress = |done: u64, _total: u64| {
                 bar.inc(done - reported.swap(done, Ordering::Relaxed));
             };
-            padsim_testbench::run_with_progress(r, &progress)
-                .with_context(|| format!("design `{}`", r.platform.name()))
+            match (logs.get(k), &signals) {
+                (Some(target), Some(sig)) => {
+                    let values = a
+                        .log_values
+                        .then(|| target.path.with_extension("values.jsonl"));
+                    crate::runlog::run_logged(
+                        r,
+                        target,
+                        &progress,
+                        &sig.flag(),
+                        &|| sig.reason(),
+                        values.as_deref(),
+                    )
+                }
+                _ => padsim_testbench::run_with_progress(r, &progress).map_err(Into::into),
+            }
+            .with_context(|| format!("design `{}`", r.platform.name()))
         })
         .collect::<Result<_>>()?;
     bar.finish_and_clear();
+    drop(signals);
+    for l in &logs {
+        eprintln!("run log written to {}", l.path.display());
+    }
     let wall_s = started.elapsed().as_secs_f64();
     print_reports(&reports);
     eprintln!(

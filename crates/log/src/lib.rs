@@ -57,6 +57,22 @@ pub enum LogError {
     },
 }
 
+/// An error with its causes, on one line (`mcap`'s I/O error keeps the system's message in
+/// its source).
+fn describe(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut cur = e.source();
+    while let Some(c) = cur {
+        let t = c.to_string();
+        if !s.contains(&t) {
+            s.push_str(": ");
+            s.push_str(&t);
+        }
+        cur = c.source();
+    }
+    s
+}
+
 /// Metadata records and attachments of a log.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RunMeta {
@@ -181,7 +197,7 @@ impl<W: Write + Seek> McapLog<W> {
     ) -> Result<McapLog<W>, LogError> {
         let fail = |e: mcap::McapError| LogError::Write {
             path: label.to_string(),
-            reason: e.to_string(),
+            reason: describe(&e),
         };
         let opts = WriteOptions::new()
             .compression(Some(Compression::Zstd))
@@ -265,11 +281,11 @@ impl<W: Write + Seek> McapLog<W> {
         self.clock.epoch_ns + (step as f64 * self.clock.ns_per_step).round() as u64
     }
 
-    fn fail(&mut self, e: impl std::fmt::Display) {
+    fn fail(&mut self, reason: String) {
         if self.error.is_none() {
             self.error = Some(LogError::Write {
                 path: self.label.clone(),
-                reason: e.to_string(),
+                reason,
             });
             if let Some(s) = &self.stop {
                 s.store(true, Ordering::Relaxed);
@@ -304,7 +320,7 @@ impl<W: Write + Seek> McapLog<W> {
             self.last_flush = Instant::now();
             if let Some(w) = self.w.as_mut() {
                 if let Err(e) = w.flush() {
-                    self.fail(e);
+                    self.fail(describe(&e));
                 }
             }
         }
@@ -319,7 +335,7 @@ impl<W: Write + Seek> McapLog<W> {
             publish_time: t_ns,
         };
         if let Err(e) = w.write_to_known_channel(&header, data) {
-            self.fail(e);
+            self.fail(describe(&e));
             return;
         }
         self.messages += 1;
@@ -340,7 +356,7 @@ impl<W: Write + Seek> McapLog<W> {
         match r {
             Ok(id) => id,
             Err(e) => {
-                self.fail(e);
+                self.fail(describe(&e));
                 0
             }
         }
@@ -465,7 +481,7 @@ impl<W: Write + Seek> McapLog<W> {
         let label = self.label.clone();
         let fail = |e: mcap::McapError| LogError::Write {
             path: label.clone(),
-            reason: e.to_string(),
+            reason: describe(&e),
         };
         let mut w = self.w.take().expect("no error: the writer is there");
         let mut end = BTreeMap::new();
@@ -658,7 +674,7 @@ impl<W: Write + Seek> RunLog for McapLog<W> {
                     publish_time: t,
                 };
                 if let Err(e) = w.write_to_known_channel(&header, self.cdr.bytes()) {
-                    self.fail(e);
+                    self.fail(describe(&e));
                     return;
                 }
                 self.messages += 1;

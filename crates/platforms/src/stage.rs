@@ -134,6 +134,8 @@ pub struct PlatformBuild {
     pub stages: Vec<(String, Motion)>,
     /// The ground's motion.
     pub ground: Motion,
+    /// The outputs exported through [`PlatformBuild::export_output`]: name, block, port.
+    pub exports: Vec<(String, BlockId, String)>,
     specific_force: Option<PortRef>,
 }
 
@@ -152,6 +154,7 @@ impl PlatformBuild {
             only: None,
             stages: Vec::new(),
             ground: top,
+            exports: Vec::new(),
             specific_force: None,
         }
     }
@@ -260,12 +263,16 @@ impl PlatformBuild {
     pub fn export_top(&mut self) {
         let top = self.top;
         let f = self.top_specific_force();
-        self.builder
-            .export_output(ATTITUDE_OUTPUT, top.attitude.block, top.attitude.port);
-        self.builder
-            .export_output(RATE_OUTPUT, top.rate.block, top.rate.port);
-        self.builder
-            .export_output(SPECIFIC_FORCE_OUTPUT, f.block, f.port);
+        self.export_output(ATTITUDE_OUTPUT, top.attitude.block, top.attitude.port);
+        self.export_output(RATE_OUTPUT, top.rate.block, top.rate.port);
+        self.export_output(SPECIFIC_FORCE_OUTPUT, f.block, f.port);
+    }
+
+    /// Export output port `port` of `block` as the diagram output `name`, recorded in
+    /// [`PlatformBuild::exports`].
+    pub fn export_output(&mut self, name: &str, block: BlockId, port: &str) {
+        self.builder.export_output(name, block, port);
+        self.exports.push((name.to_string(), block, port.to_string()));
     }
 
     /// Check and freeze the diagram.

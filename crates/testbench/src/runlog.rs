@@ -319,13 +319,9 @@ pub fn log_diagram(spec: &RunSpec) -> Result<(PlatformDiagram, LogLayout), Testb
             None,
         ),
     ];
-    // Block ports read by the exported outputs are not logged twice.
-    for name in [SPECIFIC_FORCE_OUTPUT] {
-        if probe.output_index(name).is_some() {
-            if let Some(b) = probe.block_id(padsim_platforms::stage::SPECIFIC_FORCE_BLOCK) {
-                used.insert((b.index(), "force".to_string()));
-            }
-        }
+    // Block ports exported as the diagram's outputs are not logged twice.
+    for (_, id, port) in &pb.exports {
+        used.insert((id.index(), port.clone()));
     }
     let mut output_channels: Vec<(&str, Pending)> = Vec::new();
     for (output, topic, description, unit) in exported {

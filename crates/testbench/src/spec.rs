@@ -346,8 +346,9 @@ pub struct LogSpec {
     /// simulator computes at every step. Default true.
     pub block_ports: bool,
     /// Factor on every angle in the 3D scene's frame transforms, > 0 (arcseconds are invisible
-    /// at scale 1). Default 36 000: 0.1 arcsec shows as 1 degree. The plotted channels are not
-    /// scaled.
+    /// at scale 1). Default 3600: 1 arcsec shows as 1 degree (the reference site's floor tilts
+    /// by some arcseconds over minutes, a leveled platform stays within an arcsecond or two).
+    /// The plotted channels are not scaled.
     pub exaggeration: f64,
     /// Log time of the run's start (ns): log time = `epoch_ns` + simulated time / `time_scale`.
     /// Default 0 (log time is simulated time).
@@ -377,7 +378,7 @@ impl Default for LogSpec {
             rate_hz: 1.0,
             scene_rate_hz: 1.0 / 60.0,
             block_ports: true,
-            exaggeration: 36_000.0,
+            exaggeration: 3600.0,
             epoch_ns: 0,
             time_scale: 1.0,
             chunk_s: 60.0,
@@ -440,11 +441,17 @@ impl LogSpec {
                     ),
                 ));
             }
+            // Message stamps are `builtin_interfaces/Time`: int32 seconds.
             let end_ns = self.epoch_ns as f64 + span_ns;
-            if end_ns > u64::MAX as f64 {
+            if end_ns >= f64::from(i32::MAX) * 1e9 {
                 return Err(bad(
                     "log.epoch_ns",
-                    format!("{} plus the run's log time overflows 64 bits", self.epoch_ns),
+                    format!(
+                        "{} ns plus the run's {:.0} s of log time passes 2^31 s, the largest \
+                         message stamp (int32 seconds)",
+                        self.epoch_ns,
+                        span_ns * 1e-9
+                    ),
                 ));
             }
         }

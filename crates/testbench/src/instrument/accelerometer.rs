@@ -150,8 +150,8 @@ impl InstrumentDef for AccelUnderTest {
         b.connect(force.block, force.port, ax, "specific_force");
         b.connect(ax, "input", a, "accel");
         b.connect(a, "indicated_accel", e, "u");
-        b.export_output(INDICATED_ERROR_OUTPUT, e, "y");
-        b.export_output(INSTRUMENT_INPUT_OUTPUT, ax, "input");
+        pb.export_output(INDICATED_ERROR_OUTPUT, e, "y");
+        pb.export_output(INSTRUMENT_INPUT_OUTPUT, ax, "input");
         pb.feed_constant(
             names::APPLIED_INPUT,
             vec![self.applied_input_ug * MICRO_G_M_S2],

@@ -135,7 +135,7 @@ impl InstrumentDef for GyroUnderTest {
         b.connect(c, "case_rate", g, "case_rate");
         b.connect(c, "case_force", g, "specific_force");
         b.connect(g, "indicated_rate", e, "u");
-        b.export_output(INDICATED_ERROR_OUTPUT, e, "y");
+        pb.export_output(INDICATED_ERROR_OUTPUT, e, "y");
         pb.feed_constant(
             names::EARTH_RATE_NOMINAL,
             nominal.to_vec(),
