@@ -2,7 +2,8 @@
 //! procedure → report, each against an independent reference (the linear analysis of the
 //! same diagram, the note's closed forms, the frequency-domain prediction with its computed
 //! statistical error); the scenario files' strict errors through the real binary; and batches
-//! (sweeps, resumption, shards) through the real binary.
+//! (sweeps, resumption, shards) and run logs (a killed run's MCAP, determinism) through the
+//! real binary.
 
 mod e2e {
     pub mod active_over_passive;
@@ -10,6 +11,7 @@ mod e2e {
     pub mod broken_scenarios;
     pub mod budget;
     pub mod drift_test;
+    pub mod mcap;
     pub mod gyro_accel_servo;
     pub mod mit_response;
     pub mod paper;

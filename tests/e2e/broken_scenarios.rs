@@ -163,9 +163,14 @@ const CASES: &[(&str, &str, &[&str])] = &[
         &["got 100"],
     ),
     (
-        "logging_enabled.toml",
-        "2:1: log.enabled: MCAP logging is not built yet",
-        &[],
+        "log_longer_than_mcap.toml",
+        "2:1: run.duration_s: 10000000 s is 115.7 days of log time",
+        &["0.9·2^53 ns", "log.time_scale >= 2"],
+    ),
+    (
+        "log_unknown_topic.toml",
+        "1:1: log.channels.\"/platform/error_angel\": is not a topic",
+        &["/platform/error_angle"],
     ),
     (
         "step_longer_than_ground_interval.toml",

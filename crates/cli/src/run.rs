@@ -24,6 +24,10 @@ pub struct RunArgs {
     /// Override run.duration_s (s), e.g. for a shortened run of a shipped scenario.
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub duration_s: Option<f64>,
+    /// Run for the shortest duration the scenario accepts (its warm-up and the longest record
+    /// its procedures need, plus 1 %), e.g. to check a shipped scenario quickly.
+    #[arg(long, conflicts_with = "duration_s")]
+    pub shortest: bool,
     /// Beside each run log, also write its signal messages' values as logged, one JSON line
     /// each (`DIR/run.values.jsonl`), for `tools/check-mcap` to compare with what Foxglove's
     /// decoders read from the file.
@@ -126,6 +130,9 @@ pub fn run(a: RunArgs) -> Result<()> {
     let mut spec = load(a.file.as_deref())?;
     if let Some(d) = a.duration_s {
         spec.run.duration_s = d;
+    }
+    if a.shortest {
+        spec.run.duration_s = spec.min_duration_s() * 1.01;
     }
     padsim_testbench::check_before_run(&spec).context(match &a.file {
         Some(f) => format!("{}", f.display()),

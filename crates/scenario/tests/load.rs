@@ -86,7 +86,8 @@ fn the_dump_writes_every_default_in_schema_order() {
         "ground_rate_hz = 100.0",
         "max_pole_error = 0.01",
         "latitude_deg = 42.4",
-        "enabled = false",
+        "enabled = true",
+        "exaggeration = 3600.0",
     ] {
         assert!(text.contains(key), "`{key}` missing from:\n{text}");
     }
