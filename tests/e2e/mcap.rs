@@ -23,9 +23,9 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-/// A day of the MIT platform (no comparison) logged at 10 Hz, a crash-safe point every 20 s.
+/// A day of the MIT platform (no comparison) logged at 10 Hz, a crash-safe point every 5 s.
 const LONG: &str = "[run]\nduration_s = 86400.0\n[platform]\nname = \"mit-level-vial\"\n\
-                    [log]\nrate_hz = 10.0\nchunk_s = 20.0\n";
+                    [log]\nrate_hz = 10.0\nchunk_s = 5.0\n";
 
 /// Start `padsim run` on `scenario` into `out`, and wait until its log has `bytes` bytes.
 fn start_until(scenario: &Path, out: &Path, bytes: u64) -> std::process::Child {
@@ -51,7 +51,8 @@ fn truncated_record(bytes: &[u8]) -> Option<(usize, u8, u64)> {
     while off + 9 <= bytes.len() {
         let op = bytes[off];
         let len = u64::from_le_bytes(bytes[off + 1..off + 9].try_into().unwrap());
-        if off as u64 + 9 + len > bytes.len() as u64 {
+        // An open chunk still has its placeholder length (u64::MAX).
+        if (off as u64 + 9).saturating_add(len) > bytes.len() as u64 {
             return Some((off, op, len));
         }
         off += 9 + len as usize;
@@ -65,7 +66,7 @@ fn a_run_killed_with_sigkill_is_readable_to_its_last_closed_chunk() {
     let scenario = dir.join("long.toml");
     std::fs::write(&scenario, LONG).unwrap();
     let out = dir.join("out");
-    let mut child = start_until(&scenario, &out, 400_000);
+    let mut child = start_until(&scenario, &out, 800_000);
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
     assert!(!out.join("run.mcap").exists());
@@ -89,7 +90,9 @@ fn a_run_killed_with_sigkill_is_readable_to_its_last_closed_chunk() {
     assert!(op == 0x06 || op == 0x07, "cut in record opcode {op:#x}");
     let lost = bytes.len() - off;
     if op == 0x06 {
-        assert!((lost as u64) < 9 + len, "one chunk, cut short");
+        assert!((lost as u64) < 9u64.saturating_add(len), "one chunk, cut short");
+        // The open chunk, whose length the writer fills in when it closes it.
+        assert!(len == u64::MAX || lost < 2 << 20, "{len} {lost}");
     }
     // A streaming reader recovers every message of the closed chunks, in order, no gap.
     let mut times: BTreeMap<String, Vec<u64>> = BTreeMap::new();
@@ -109,9 +112,14 @@ fn a_run_killed_with_sigkill_is_readable_to_its_last_closed_chunk() {
     for (k, t) in delta.iter().enumerate() {
         assert_eq!(*t, (k as u64 + 1) * 100_000_000, "message {k} of /platform/error_angle");
     }
-    // What was lost is at most the open chunk: 20 s of log time (plus a message's step).
+    // Recovered: at least the first closed chunks (5 s of log time each).
     let last = *delta.last().unwrap();
-    assert!(recovered > 0 && last >= 20_000_000_000);
+    assert!(recovered > 0 && last >= 5 * 5_000_000_000);
+    eprintln!(
+        "killed: {chunks} closed chunks, {recovered} messages recovered to log time {} s; the open \
+         chunk's last {lost} bytes lost (record opcode {op:#x})",
+        last as f64 * 1e-9
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

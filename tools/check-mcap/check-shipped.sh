@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Runs every shipped scenario (each run of a sweep) for the shortest duration it accepts, with
-# its run log and the values it logged (--log-values), and checks every log with both readers
+# Runs every shipped scenario (a sweep: one run per parameter point, its first seed) for the
+# shortest duration it accepts, its log at 0.02 Hz (the same channels and schemas, fewer
+# messages), with the values it logged (--log-values), and checks every log with both readers
 # (check.mjs: @mcap/core and Foxglove's ros2msg decoders under Node; check.py: the Python mcap
 # readers and mcap-ros2-support). Needs `npm ci` and `pip install -r requirements.txt` here
 # first (.ci/run does both).
@@ -17,7 +18,7 @@ for f in "$root"/scenarios/*.toml; do
   name=$(basename "$f" .toml)
   if grep -q '^\[sweep\]' "$f"; then
     i=0
-    for id in $("$bin" dump --expand "$f" | tail -n +2 | awk '{print $2}'); do
+    for id in $("$bin" dump --expand "$f" | tail -n +2 | awk '{print $2}' | grep -v '/seed=[1-9]'); do
       "$bin" dump --run "$id" "$f" > "$work/$name-$i.toml"
       files+=("$work/$name-$i.toml")
       i=$((i + 1))
@@ -29,7 +30,7 @@ done
 n=0
 for f in "${files[@]}"; do
   out="$work/out-$(basename "$f" .toml)"
-  if ! "$bin" run "$f" -o "$out" --shortest --no-plots --log-values > /dev/null 2> "$out.err"; then
+  if ! "$bin" run "$f" -o "$out" --shortest --log-rate-hz 0.02 --no-plots --log-values > /dev/null 2> "$out.err"; then
     echo "check-mcap: $f: padsim run failed:" >&2
     cat "$out.err" >&2
     exit 1

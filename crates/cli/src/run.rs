@@ -28,6 +28,10 @@ pub struct RunArgs {
     /// its procedures need, plus 1 %), e.g. to check a shipped scenario quickly.
     #[arg(long, conflicts_with = "duration_s")]
     pub shortest: bool,
+    /// Override `[log]`'s rate_hz and every channel's rate (Hz), e.g. a coarser log for a quick
+    /// check of a long scenario.
+    #[arg(long, value_name = "HZ")]
+    pub log_rate_hz: Option<f64>,
     /// Beside each run log, also write its signal messages' values as logged, one JSON line
     /// each (`DIR/run.values.jsonl`), for `tools/check-mcap` to compare with what Foxglove's
     /// decoders read from the file.
@@ -133,6 +137,13 @@ pub fn run(a: RunArgs) -> Result<()> {
     }
     if a.shortest {
         spec.run.duration_s = spec.min_duration_s() * 1.01;
+    }
+    if let Some(r) = a.log_rate_hz {
+        spec.log.rate_hz = r;
+        spec.log.scene_rate_hz = spec.log.scene_rate_hz.min(r);
+        for c in spec.log.channels.values_mut() {
+            c.rate_hz = c.rate_hz.map(|_| r);
+        }
     }
     padsim_testbench::check_before_run(&spec).context(match &a.file {
         Some(f) => format!("{}", f.display()),
