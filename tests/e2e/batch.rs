@@ -1,5 +1,5 @@
-//! `padsim batch` and `padsim merge` through the real binary: results byte-identical for any
-//! `-j`; shards merged equal the whole batch; a run that fails at run time is reported and the
+//! `padsim batch` and `padsim merge` through the real binary: results (reports, run logs)
+//! byte-identical for any `-j`; shards merged equal the whole batch; a run that fails at run time is reported and the
 //! others go on; a killed batch resumes without redoing its finished runs; the shipped Slurm
 //! script and Kubernetes manifests run as written; and the Monte-Carlo means of
 //! `scenarios/sweep-mit-gain.toml` agree with their predictions at every gain.
@@ -146,9 +146,11 @@ fn batch_is_byte_identical_for_any_jobs_shards_merge_into_it_and_a_failed_run_st
             .exists()
     );
 
-    // -j 1 and -j 2: the same bytes, summaries and reports alike.
+    // -j 1 and -j 2: the same bytes, summaries, reports and run logs alike (the failed run's
+    // log too: it ends with its failure).
     let (f1, f2) = (files(&one), files(&two));
-    assert_eq!(f1.len(), 6 + 3);
+    assert_eq!(f1.len(), 6 + 3 + 7);
+    assert!(one.join(FAILED_ID).join("run.mcap").exists());
     assert_eq!(f1.keys().collect::<Vec<_>>(), f2.keys().collect::<Vec<_>>());
     for (name, bytes) in &f1 {
         assert!(bytes == &f2[name], "{name} differs between -j 1 and -j 2");

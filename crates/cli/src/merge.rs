@@ -25,7 +25,8 @@ pub struct MergeArgs {
 }
 
 /// Run `padsim merge`: read every shard's `summary.json`, check they are shards of one batch
-/// that together list every run, copy each successful run's `report.json` into `OUT/<run id>/`,
+/// that together list every run, copy each successful run's `report.json` (and its run logs,
+/// `run*.mcap`) into `OUT/<run id>/`,
 /// and write `OUT/summary.{csv,json,md}`. Fails, like the batch would have, if a run failed.
 ///
 /// # Errors
@@ -42,6 +43,25 @@ pub fn run(a: MergeArgs) -> Result<()> {
     for (d, (_, s)) in a.dirs.iter().zip(&parts) {
         for r in s.runs.iter().filter(|r| r.error.is_none()) {
             sources.push((r.index, d.join(&r.id), r.id.clone(), r.spec_hash.clone()));
+        }
+    }
+    // A failed run's log (it ends with its failure) is copied too.
+    let mut failed: Vec<(PathBuf, String)> = Vec::new();
+    for (d, (_, s)) in a.dirs.iter().zip(&parts) {
+        for r in s.runs.iter().filter(|r| r.error.is_some()) {
+            failed.push((d.join(&r.id), r.id.clone()));
+        }
+    }
+    for (from, id) in &failed {
+        let to = out.join(id);
+        let same = match (std::fs::canonicalize(from), std::fs::canonicalize(&to)) {
+            (Ok(a), Ok(b)) => a == b,
+            _ => false,
+        };
+        if !same && from.is_dir() {
+            std::fs::create_dir_all(&to)
+                .with_context(|| format!("cannot create folder {}", to.display()))?;
+            crate::runlog::copy_logs(from, &to).with_context(|| format!("run `{id}`"))?;
         }
     }
     let merged = Summary::merge(parts)?;
@@ -66,11 +86,15 @@ pub fn run(a: MergeArgs) -> Result<()> {
                 report.spec_hash
             );
         }
-        if same || std::fs::read(&dst).is_ok_and(|b| b == bytes) {
+        if same {
             continue;
         }
         std::fs::create_dir_all(&to)
             .with_context(|| format!("cannot create folder {}", to.display()))?;
+        crate::runlog::copy_logs(from, &to).with_context(|| format!("run `{id}`"))?;
+        if std::fs::read(&dst).is_ok_and(|b| b == bytes) {
+            continue;
+        }
         crate::output::write_atomic(&dst, &bytes)?;
     }
     merged.write(&out)?;

@@ -279,3 +279,42 @@ pub fn run_logged(
         }
     }
 }
+
+/// Copy the finished run logs (`run*.mcap`) of folder `from` into `to` (each through a
+/// temporary file renamed when complete), skipping those already there with the same size and
+/// bytes; returns how many were copied.
+///
+/// # Errors
+/// A log that cannot be read or written (naming it).
+pub fn copy_logs(from: &Path, to: &Path) -> Result<usize> {
+    let Ok(entries) = std::fs::read_dir(from) else {
+        return Ok(0);
+    };
+    let mut names: Vec<String> = entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with("run") && n.ends_with(".mcap"))
+        .collect();
+    names.sort();
+    let mut copied = 0;
+    for n in names {
+        let src = from.join(&n);
+        let dst = to.join(&n);
+        let same = std::fs::metadata(&dst).is_ok_and(|d| {
+            std::fs::metadata(&src).is_ok_and(|s| s.len() == d.len())
+                && std::fs::read(&src).ok() == std::fs::read(&dst).ok()
+        });
+        if same {
+            continue;
+        }
+        let tmp = to.join(format!(".{n}.tmp-{}", std::process::id()));
+        std::fs::copy(&src, &tmp)
+            .and_then(|_| std::fs::rename(&tmp, &dst))
+            .map_err(|e| {
+                let _ = std::fs::remove_file(&tmp);
+                anyhow::anyhow!("cannot copy {} to {}: {e}", src.display(), dst.display())
+            })?;
+        copied += 1;
+    }
+    Ok(copied)
+}

@@ -410,9 +410,18 @@ fn check_path(index: &KeyIndex, path: KeyPath, parameter: Option<&str>) -> KeyPa
 }
 
 fn is_key_path(s: &str) -> bool {
+    // Bare segments, and quoted ones (`log.channels."/platform/error_angle"`).
+    let mut quoted = false;
     !s.is_empty()
-        && s.chars()
-            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.' | '[' | ']'))
+        && s.chars().all(|c| {
+            if c == '"' {
+                quoted = !quoted;
+                true
+            } else {
+                quoted || c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.' | '[' | ']')
+            }
+        })
+        && !quoted
 }
 
 fn one_line(s: &str) -> String {
