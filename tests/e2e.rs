@@ -11,8 +11,8 @@ mod e2e {
     pub mod broken_scenarios;
     pub mod budget;
     pub mod drift_test;
-    pub mod mcap;
     pub mod gyro_accel_servo;
+    pub mod mcap;
     pub mod mit_response;
     pub mod paper;
     pub mod passive_inertia;

@@ -30,7 +30,13 @@ const LONG: &str = "[run]\nduration_s = 86400.0\n[platform]\nname = \"mit-level-
 /// Start `padsim run` on `scenario` into `out`, and wait until its log has `bytes` bytes.
 fn start_until(scenario: &Path, out: &Path, bytes: u64) -> std::process::Child {
     let child = padsim()
-        .args(["run", scenario.to_str().unwrap(), "-o", out.to_str().unwrap(), "--no-plots"])
+        .args([
+            "run",
+            scenario.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--no-plots",
+        ])
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
@@ -38,7 +44,10 @@ fn start_until(scenario: &Path, out: &Path, bytes: u64) -> std::process::Child {
     let partial = out.join("run.mcap.partial");
     let t0 = Instant::now();
     while std::fs::metadata(&partial).map_or(0, |m| m.len()) < bytes {
-        assert!(t0.elapsed() < Duration::from_secs(60), "the log did not grow");
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "the log did not grow"
+        );
         std::thread::sleep(Duration::from_millis(20));
     }
     child
@@ -77,7 +86,12 @@ fn a_run_killed_with_sigkill_is_readable_to_its_last_closed_chunk() {
     // the chunk being written (opcode 0x06) or an index after it (0x07).
     let mut chunks = 0;
     let mut indexed = 0u64;
-    for r in mcap::read::LinearReader::new_with_options(&bytes, mcap::read::Options::IgnoreEndMagic.into()).unwrap() {
+    for r in mcap::read::LinearReader::new_with_options(
+        &bytes,
+        mcap::read::Options::IgnoreEndMagic.into(),
+    )
+    .unwrap()
+    {
         match r {
             Ok(mcap::records::Record::Chunk { .. }) => chunks += 1,
             Ok(mcap::records::Record::MessageIndex(ix)) => indexed += ix.records.len() as u64,
@@ -90,17 +104,26 @@ fn a_run_killed_with_sigkill_is_readable_to_its_last_closed_chunk() {
     assert!(op == 0x06 || op == 0x07, "cut in record opcode {op:#x}");
     let lost = bytes.len() - off;
     if op == 0x06 {
-        assert!((lost as u64) < 9u64.saturating_add(len), "one chunk, cut short");
+        assert!(
+            (lost as u64) < 9u64.saturating_add(len),
+            "one chunk, cut short"
+        );
         // The open chunk, whose length the writer fills in when it closes it.
         assert!(len == u64::MAX || lost < 2 << 20, "{len} {lost}");
     }
     // A streaming reader recovers every message of the closed chunks, in order, no gap.
     let mut times: BTreeMap<String, Vec<u64>> = BTreeMap::new();
     let mut recovered = 0u64;
-    for m in mcap::MessageStream::new_with_options(&bytes, mcap::read::Options::IgnoreEndMagic.into()).unwrap() {
+    for m in
+        mcap::MessageStream::new_with_options(&bytes, mcap::read::Options::IgnoreEndMagic.into())
+            .unwrap()
+    {
         let Ok(m) = m else { break };
         recovered += 1;
-        times.entry(m.channel.topic.clone()).or_default().push(m.log_time);
+        times
+            .entry(m.channel.topic.clone())
+            .or_default()
+            .push(m.log_time);
     }
     if op == 0x06 {
         assert_eq!(recovered, indexed, "every message of the closed chunks");
@@ -110,7 +133,11 @@ fn a_run_killed_with_sigkill_is_readable_to_its_last_closed_chunk() {
     let delta = &times["/platform/error_angle"];
     assert!(delta.len() > 100);
     for (k, t) in delta.iter().enumerate() {
-        assert_eq!(*t, (k as u64 + 1) * 100_000_000, "message {k} of /platform/error_angle");
+        assert_eq!(
+            *t,
+            (k as u64 + 1) * 100_000_000,
+            "message {k} of /platform/error_angle"
+        );
     }
     // Recovered: at least the first closed chunks (5 s of log time each).
     let last = *delta.last().unwrap();
@@ -131,7 +158,13 @@ fn sigterm_ends_a_run_with_its_log_finished() {
     let out = dir.join("out");
     let child = start_until(&scenario, &out, 200_000);
     let pid = child.id().to_string();
-    assert!(Command::new("kill").args(["-TERM", &pid]).status().unwrap().success());
+    assert!(
+        Command::new("kill")
+            .args(["-TERM", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
     let o = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success());
@@ -140,14 +173,19 @@ fn sigterm_ends_a_run_with_its_log_finished() {
     assert!(!err.contains("panicked"), "{err}");
     assert!(!out.join("report.json").exists());
     let bytes = std::fs::read(out.join("run.mcap")).unwrap();
-    let summary = mcap::Summary::read(&bytes).unwrap().expect("a finished file");
+    let summary = mcap::Summary::read(&bytes)
+        .unwrap()
+        .expect("a finished file");
     let end = summary
         .metadata_indexes
         .iter()
         .find(|m| m.name == "padsim.end")
         .map(|ix| mcap::read::metadata(&bytes, ix).unwrap())
         .expect("padsim.end");
-    assert!(end.metadata["status"].starts_with("stopped: terminated by SIGTERM"), "{end:?}");
+    assert!(
+        end.metadata["status"].starts_with("stopped: terminated by SIGTERM"),
+        "{end:?}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -199,7 +237,13 @@ fn the_same_scenario_and_seed_give_the_same_log() {
     let run = |file: &Path, out: &str| {
         let o = padsim()
             .current_dir(&dir)
-            .args(["run", file.file_name().unwrap().to_str().unwrap(), "-o", out, "--no-plots"])
+            .args([
+                "run",
+                file.file_name().unwrap().to_str().unwrap(),
+                "-o",
+                out,
+                "--no-plots",
+            ])
             .output()
             .unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -207,7 +251,10 @@ fn the_same_scenario_and_seed_give_the_same_log() {
     };
     let a = run(&a_file, "a");
     let b = run(&a_file, "b");
-    assert!(std::fs::read(&a).unwrap() == std::fs::read(&b).unwrap(), "not byte-identical");
+    assert!(
+        std::fs::read(&a).unwrap() == std::fs::read(&b).unwrap(),
+        "not byte-identical"
+    );
     // The same scenario through another path: only `padsim.scenario_file` differs.
     let o = padsim()
         .current_dir(&dir)
@@ -226,8 +273,18 @@ fn the_same_scenario_and_seed_give_the_same_log() {
     assert_eq!(meta_a, meta_c);
     // The metadata: the resolved scenario with every default, seed, version, revision.
     let resolved = &meta_a["padsim.scenario"]["resolved.toml"];
-    assert!(resolved.contains("seed = 1") && resolved.contains("[log]") && resolved.contains("rate_hz = 5.0"));
-    for k in ["seed", "padsim_version", "git_revision", "design", "spec_hash"] {
+    assert!(
+        resolved.contains("seed = 1")
+            && resolved.contains("[log]")
+            && resolved.contains("rate_hz = 5.0")
+    );
+    for k in [
+        "seed",
+        "padsim_version",
+        "git_revision",
+        "design",
+        "spec_hash",
+    ] {
         assert!(meta_a["padsim"].contains_key(k), "{k}");
     }
     assert_eq!(aa[0].1, text.as_bytes());
@@ -240,18 +297,36 @@ fn a_run_past_mcaps_time_limit_is_refused_unless_the_log_time_is_coarser() {
     let long = dir.join("long.toml");
     std::fs::write(&long, "[run]\nduration_s = 1.0e7\n").unwrap();
     let o = padsim()
-        .args(["run", long.to_str().unwrap(), "-o", dir.join("o").to_str().unwrap()])
+        .args([
+            "run",
+            long.to_str().unwrap(),
+            "-o",
+            dir.join("o").to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success());
-    assert!(err.contains("run.duration_s: 10000000 s is 115.7 days of log time"), "{err}");
+    assert!(
+        err.contains("run.duration_s: 10000000 s is 115.7 days of log time"),
+        "{err}"
+    );
     assert!(!dir.join("o").join("run.mcap.partial").exists());
-    std::fs::write(&long, "[run]\nduration_s = 1.0e7\n[log]\ntime_scale = 2.0\n").unwrap();
-    let o = padsim().args(["validate", long.to_str().unwrap()]).output().unwrap();
+    std::fs::write(
+        &long,
+        "[run]\nduration_s = 1.0e7\n[log]\ntime_scale = 2.0\n",
+    )
+    .unwrap();
+    let o = padsim()
+        .args(["validate", long.to_str().unwrap()])
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     std::fs::write(&long, "[run]\nduration_s = 1.0e7\n[log]\nenabled = false\n").unwrap();
-    let o = padsim().args(["validate", long.to_str().unwrap()]).output().unwrap();
+    let o = padsim()
+        .args(["validate", long.to_str().unwrap()])
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -244,7 +244,8 @@ pub fn run_logged(
     let mut file = McapFile::create(&target.path, &spec.log, spec.run.step_s, &target.meta)?
         .with_stop(stop.clone());
     if let Some(v) = values {
-        let f = std::fs::File::create(v).with_context(|| format!("cannot write {}", v.display()))?;
+        let f =
+            std::fs::File::create(v).with_context(|| format!("cannot write {}", v.display()))?;
         file = file.with_value_dump(Box::new(std::io::BufWriter::new(f)));
     }
     let result = padsim_testbench::run_logged(spec, progress, file.log(), stop);

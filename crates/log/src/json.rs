@@ -217,7 +217,14 @@ mod tests {
     #[test]
     fn messages_are_json_with_the_required_fields() {
         let mut s = String::new();
-        frame_transform(&mut s, 1_500_000_000, "a", "b\"c", [0.0, 1.0, -0.5], quat_of([1e-6, 0.0, 0.0]));
+        frame_transform(
+            &mut s,
+            1_500_000_000,
+            "a",
+            "b\"c",
+            [0.0, 1.0, -0.5],
+            quat_of([1e-6, 0.0, 0.0]),
+        );
         let v: serde_json::Value = serde_json::from_str(&s).unwrap();
         assert_eq!(v["timestamp"]["sec"], 1);
         assert_eq!(v["timestamp"]["nsec"], 500_000_000);
@@ -236,7 +243,9 @@ mod tests {
         scene_update(&mut s, 0, &[cube.clone(), cube]);
         let v: serde_json::Value = serde_json::from_str(&s).unwrap();
         let schema: serde_json::Value = serde_json::from_str(SCENE_UPDATE_SCHEMA).unwrap();
-        let req = schema["properties"]["entities"]["items"]["required"].as_array().unwrap();
+        let req = schema["properties"]["entities"]["items"]["required"]
+            .as_array()
+            .unwrap();
         for e in v["entities"].as_array().unwrap() {
             for k in req {
                 assert!(e.get(k.as_str().unwrap()).is_some(), "{k}");

@@ -41,6 +41,10 @@ use crate::json::Cube;
 /// The name padsim's events and records go by.
 pub const PRODUCER: &str = "padsim";
 
+/// zstd's level: 1, its fastest (simulated signals compress little better at higher levels,
+/// and the writing thread is the simulation's).
+pub const ZSTD_LEVEL: u32 = 1;
+
 /// Target uncompressed chunk size (bytes): a chunk also closes when it grows past this.
 pub const CHUNK_BYTES: u64 = 1 << 20;
 
@@ -203,6 +207,7 @@ impl<W: Write + Seek> McapLog<W> {
             .compression(Some(Compression::Zstd))
             .chunk_size(Some(CHUNK_BYTES))
             .compression_threads(0)
+            .compression_level(ZSTD_LEVEL)
             .library(format!("padsim {}", env!("CARGO_PKG_VERSION")));
         let mut writer = opts.create(w).map_err(fail)?;
         for (name, map) in &meta.records {
@@ -318,10 +323,10 @@ impl<W: Write + Seek> McapLog<W> {
         if close {
             self.since_check = 0;
             self.last_flush = Instant::now();
-            if let Some(w) = self.w.as_mut() {
-                if let Err(e) = w.flush() {
-                    self.fail(describe(&e));
-                }
+            if let Some(w) = self.w.as_mut()
+                && let Err(e) = w.flush()
+            {
+                self.fail(describe(&e));
             }
         }
     }
@@ -381,7 +386,11 @@ impl<W: Write + Seek> McapLog<W> {
         for i in 0..n {
             fr.abs[i] = if 3 * i + 2 < values.len() {
                 let k = fr.exaggeration;
-                json::quat_of([k * values[3 * i], k * values[3 * i + 1], k * values[3 * i + 2]])
+                json::quat_of([
+                    k * values[3 * i],
+                    k * values[3 * i + 1],
+                    k * values[3 * i + 2],
+                ])
             } else {
                 // The instrument: fixed to its parent.
                 match fr.parents[i] {
@@ -471,7 +480,11 @@ impl<W: Write + Seek> McapLog<W> {
                 "completed".to_string()
             }
             Outcome::Stopped(reason) => {
-                self.send_event(step, json::level::WARNING, &format!("run stopped: {reason}"));
+                self.send_event(
+                    step,
+                    json::level::WARNING,
+                    &format!("run stopped: {reason}"),
+                );
                 format!("stopped: {reason}")
             }
         };
@@ -566,15 +579,21 @@ impl<W: Write + Seek> RunLog for McapLog<W> {
             meta.insert("decimation_steps".to_string(), c.decimation.to_string());
             let id = match c.kind {
                 LogKind::Signal => {
-                    let units: Vec<String> =
-                        c.fields.iter().map(|f| format!("{}={}", f.name, f.unit)).collect();
+                    let units: Vec<String> = c
+                        .fields
+                        .iter()
+                        .map(|f| format!("{}={}", f.name, f.unit))
+                        .collect();
                     meta.insert("units".to_string(), units.join(","));
                     let schema = cdr::ros2msg_schema(&c.description, &c.fields);
                     let name = cdr::type_name(&c.topic);
                     self.add_channel((&name, "ros2msg", schema.as_bytes()), &c.topic, "cdr", meta)
                 }
                 LogKind::Transforms => {
-                    meta.insert("exaggeration".to_string(), format!("{:?}", layout.exaggeration));
+                    meta.insert(
+                        "exaggeration".to_string(),
+                        format!("{:?}", layout.exaggeration),
+                    );
                     self.add_channel(
                         (
                             "foxglove.FrameTransform",
@@ -619,13 +638,21 @@ impl<W: Write + Seek> RunLog for McapLog<W> {
             "the run's metrics, once, at its end".to_string(),
         );
         self.report = self.add_channel(
-            ("padsim.RunReport", "jsonschema", json::REPORT_SCHEMA.as_bytes()),
+            (
+                "padsim.RunReport",
+                "jsonschema",
+                json::REPORT_SCHEMA.as_bytes(),
+            ),
             padsim_testbench::runlog::REPORT_TOPIC,
             "json",
             meta,
         );
         // The scene at the start, so that it is there before the first due step.
-        if let Some(ch) = layout.channels.iter().position(|c| c.kind == LogKind::Scene) {
+        if let Some(ch) = layout
+            .channels
+            .iter()
+            .position(|c| c.kind == LogKind::Scene)
+        {
             self.record(ch, 0, &[]);
         }
     }
@@ -653,7 +680,11 @@ impl<W: Write + Seek> RunLog for McapLog<W> {
                     line.push_str("{\"topic\":");
                     json::string(&mut line, &self.topics[channel]);
                     line.push_str(&format!(",\"log_time\":{t},\"values\":["));
-                    for (i, (v, k)) in values.iter().zip(&self.chans[channel].si_per_unit).enumerate() {
+                    for (i, (v, k)) in values
+                        .iter()
+                        .zip(&self.chans[channel].si_per_unit)
+                        .enumerate()
+                    {
                         if i > 0 {
                             line.push(',');
                         }
@@ -716,7 +747,9 @@ pub struct McapFile {
 
 impl std::fmt::Debug for McapFile {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("McapFile").field("path", &self.path).finish_non_exhaustive()
+        f.debug_struct("McapFile")
+            .field("path", &self.path)
+            .finish_non_exhaustive()
     }
 }
 
@@ -744,7 +777,13 @@ impl McapFile {
             path: label.clone(),
             reason: e.to_string(),
         })?;
-        let log = McapLog::new(BufWriter::with_capacity(1 << 16, f), &label, spec, step_s, meta)?;
+        let log = McapLog::new(
+            BufWriter::with_capacity(1 << 16, f),
+            &label,
+            spec,
+            step_s,
+            meta,
+        )?;
         Ok(McapFile {
             log,
             partial,
@@ -849,7 +888,9 @@ pub fn estimate_bytes(layout: &LogLayout, spec: &LogSpec, meta: &RunMeta) -> u64
         .iter()
         .map(|(n, m)| {
             64 + n.len() as u64
-                + m.iter().map(|(k, v)| 8 + (k.len() + v.len()) as u64).sum::<u64>()
+                + m.iter()
+                    .map(|(k, v)| 8 + (k.len() + v.len()) as u64)
+                    .sum::<u64>()
         })
         .sum::<u64>()
         + meta

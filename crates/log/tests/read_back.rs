@@ -26,12 +26,13 @@ fn spec(design: &str) -> RunSpec {
     s.run.duration_s = 700.0;
     s.log.rate_hz = 2.0;
     s.log.chunk_s = 50.0;
-    s.log
-        .channels
-        .insert("/procedure/gyro-drift-filter/tau_10s".into(), padsim_testbench::LogChannelSpec {
+    s.log.channels.insert(
+        "/procedure/gyro-drift-filter/tau_10s".into(),
+        padsim_testbench::LogChannelSpec {
             rate_hz: Some(1.0),
             off: false,
-        });
+        },
+    );
     s
 }
 
@@ -40,7 +41,11 @@ fn meta() -> RunMeta {
     m.insert("seed".to_string(), "1".to_string());
     RunMeta {
         records: vec![("padsim".into(), m)],
-        attachments: vec![("scenario.toml".into(), "application/toml".into(), b"[run]\n".to_vec())],
+        attachments: vec![(
+            "scenario.toml".into(),
+            "application/toml".into(),
+            b"[run]\n".to_vec(),
+        )],
     }
 }
 
@@ -75,8 +80,14 @@ struct Logged {
 }
 
 fn logged(spec: &RunSpec) -> Logged {
-    let log = McapLog::new(Cursor::new(Vec::new()), "test.mcap", &spec.log, spec.run.step_s, &meta())
-        .unwrap();
+    let log = McapLog::new(
+        Cursor::new(Vec::new()),
+        "test.mcap",
+        &spec.log,
+        spec.run.step_s,
+        &meta(),
+    )
+    .unwrap();
     let mut tee = Tee {
         inner: log,
         layout: None,
@@ -141,8 +152,11 @@ fn a_logged_run_reads_back_exactly() {
     let summary = mcap::Summary::read(&l.bytes).unwrap().expect("a summary");
     let stats = summary.stats.as_ref().expect("statistics");
     assert!(!summary.chunk_indexes.is_empty());
-    let by_topic: BTreeMap<&str, &Arc<mcap::Channel>> =
-        summary.channels.values().map(|c| (c.topic.as_str(), c)).collect();
+    let by_topic: BTreeMap<&str, &Arc<mcap::Channel>> = summary
+        .channels
+        .values()
+        .map(|c| (c.topic.as_str(), c))
+        .collect();
     assert_eq!(by_topic.len(), layout.channels.len() + 2);
     for c in &layout.channels {
         let ch = by_topic[c.topic.as_str()];
@@ -153,13 +167,18 @@ fn a_logged_run_reads_back_exactly() {
                 assert_eq!(schema.encoding, "ros2msg");
                 let text = std::str::from_utf8(&schema.data).unwrap();
                 assert!(text.contains("builtin_interfaces/Time timestamp\n"));
-                assert!(text.contains("\nMSG: builtin_interfaces/Time\nint32 sec\nuint32 nanosec\n"));
+                assert!(
+                    text.contains("\nMSG: builtin_interfaces/Time\nint32 sec\nuint32 nanosec\n")
+                );
                 for f in &c.fields {
                     assert!(text.contains(&format!("\nfloat64 {} ", f.name)), "{text}");
                 }
             }
             LogKind::Transforms => {
-                assert_eq!((ch.message_encoding.as_str(), schema.name.as_str()), ("json", "foxglove.FrameTransform"));
+                assert_eq!(
+                    (ch.message_encoding.as_str(), schema.name.as_str()),
+                    ("json", "foxglove.FrameTransform")
+                );
                 assert_eq!(&schema.data[..], json::FRAME_TRANSFORM_SCHEMA.as_bytes());
             }
             LogKind::Scene => {
@@ -167,23 +186,48 @@ fn a_logged_run_reads_back_exactly() {
                 assert_eq!(&schema.data[..], json::SCENE_UPDATE_SCHEMA.as_bytes());
             }
         }
-        assert_eq!(schema.encoding == "jsonschema", ch.message_encoding == "json");
+        assert_eq!(
+            schema.encoding == "jsonschema",
+            ch.message_encoding == "json"
+        );
     }
-    assert_eq!(by_topic["/events"].schema.as_ref().unwrap().name, "foxglove.Log");
+    assert_eq!(
+        by_topic["/events"].schema.as_ref().unwrap().name,
+        "foxglove.Log"
+    );
     // The plotted channels the layout promises.
-    for t in ["/ground/attitude", "/platform/error_angle", "/instrument/indicated_error", "/tf", "/scene"] {
+    for t in [
+        "/ground/attitude",
+        "/platform/error_angle",
+        "/instrument/indicated_error",
+        "/tf",
+        "/scene",
+    ] {
         assert!(layout.channel(t).is_some(), "{t}");
     }
-    assert_eq!(layout.channel("/platform/error_angle").unwrap().fields[0].name, "x_arcsec");
-    assert_eq!(layout.channel("/ground/rate").unwrap().fields[1].name, "y_deg_per_hr");
+    assert_eq!(
+        layout.channel("/platform/error_angle").unwrap().fields[0].name,
+        "x_arcsec"
+    );
+    assert_eq!(
+        layout.channel("/ground/rate").unwrap().fields[1].name,
+        "y_deg_per_hr"
+    );
     // No block port logged twice (the indicated error is the instrument's, not `/gyro_error/y`).
     assert!(layout.channel("/gyro_error/y").is_none());
 
     // Every message: log time = publish time = its stamp, monotone; CDR = what the run gave.
-    let topic_of: BTreeMap<u16, &str> =
-        summary.channels.values().map(|c| (c.id, c.topic.as_str())).collect();
-    let index_of: BTreeMap<&str, usize> =
-        layout.channels.iter().enumerate().map(|(i, c)| (c.topic.as_str(), i)).collect();
+    let topic_of: BTreeMap<u16, &str> = summary
+        .channels
+        .values()
+        .map(|c| (c.id, c.topic.as_str()))
+        .collect();
+    let index_of: BTreeMap<&str, usize> = layout
+        .channels
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (c.topic.as_str(), i))
+        .collect();
     let mut expected: BTreeMap<usize, Vec<(u64, Vec<f64>)>> = BTreeMap::new();
     for (ch, step, v) in &l.records {
         expected.entry(*ch).or_default().push((*step, v.clone()));
@@ -204,7 +248,8 @@ fn a_logged_run_reads_back_exactly() {
                 "/scene" => &v["entities"][0]["timestamp"],
                 _ => &v["timestamp"],
             };
-            let ns = stamp["sec"].as_u64().unwrap() * 1_000_000_000 + stamp["nsec"].as_u64().unwrap();
+            let ns =
+                stamp["sec"].as_u64().unwrap() * 1_000_000_000 + stamp["nsec"].as_u64().unwrap();
             assert_eq!(ns, m.log_time, "{topic}");
             continue;
         }
@@ -221,7 +266,12 @@ fn a_logged_run_reads_back_exactly() {
         for (f, v) in c.fields.iter().zip(values) {
             let x = r.f64();
             assert!(x.is_finite());
-            assert_eq!(x.to_bits(), (v / f.si_per_unit).to_bits(), "{topic}.{}", f.name);
+            assert_eq!(
+                x.to_bits(),
+                (v / f.si_per_unit).to_bits(),
+                "{topic}.{}",
+                f.name
+            );
         }
         assert!(r.done());
     }
@@ -244,8 +294,17 @@ fn a_logged_run_reads_back_exactly() {
             assert_eq!(seen[&i], expected[&i].len(), "{}", c.topic);
         }
     }
-    assert_eq!(layout.channel("/platform/error_angle").unwrap().decimation, 50);
-    assert_eq!(layout.channel("/procedure/gyro-drift-filter/tau_10s").unwrap().decimation, 100);
+    assert_eq!(
+        layout.channel("/platform/error_angle").unwrap().decimation,
+        50
+    );
+    assert_eq!(
+        layout
+            .channel("/procedure/gyro-drift-filter/tau_10s")
+            .unwrap()
+            .decimation,
+        100
+    );
     assert_eq!(counts[&by_topic["/platform/error_angle"].id], 70_000 / 50);
     // The report at the end, the metadata and the attachment.
     assert_eq!(counts[&by_topic["/run/report"].id], 1);
@@ -255,7 +314,10 @@ fn a_logged_run_reads_back_exactly() {
     for ci in &summary.chunk_indexes {
         let a = ci.message_start_time / 50_000_000_000;
         let b = ci.message_end_time / 50_000_000_000;
-        assert!(a == b || ci.uncompressed_size > padsim_log::CHUNK_BYTES, "{ci:?}");
+        assert!(
+            a == b || ci.uncompressed_size > padsim_log::CHUNK_BYTES,
+            "{ci:?}"
+        );
         assert_eq!(ci.compression, "zstd");
     }
 }
@@ -276,7 +338,12 @@ fn the_same_spec_gives_the_same_bytes_and_designs_all_log() {
         let n = topics.len();
         topics.dedup();
         assert_eq!(topics.len(), n, "{d}");
-        assert!(topics.iter().all(|t| t.starts_with('/') && !t.contains('.')), "{d}: {topics:?}");
+        assert!(
+            topics
+                .iter()
+                .all(|t| t.starts_with('/') && !t.contains('.')),
+            "{d}: {topics:?}"
+        );
     }
 }
 
@@ -296,7 +363,12 @@ fn time_epoch_and_scale_apply_to_every_stamp() {
             assert_eq!(ns, m.log_time);
         }
     }
-    let end = mcap::Summary::read(&l.bytes).unwrap().unwrap().stats.unwrap().message_end_time;
+    let end = mcap::Summary::read(&l.bytes)
+        .unwrap()
+        .unwrap()
+        .stats
+        .unwrap()
+        .message_end_time;
     assert_eq!(end, s.log.epoch_ns + 175_000_000_000);
 }
 
@@ -338,7 +410,10 @@ fn a_full_disk_stops_the_run_and_names_the_file() {
         .with_stop(stop.clone());
     let r = run_logged(&s, &|_, _| {}, &mut log, &stop);
     assert!(stop.load(Ordering::Relaxed), "the stop flag is set");
-    assert!(matches!(r, Err(padsim_testbench::TestbenchError::Interrupted { .. })), "{r:?}");
+    assert!(
+        matches!(r, Err(padsim_testbench::TestbenchError::Interrupted { .. })),
+        "{r:?}"
+    );
     let e = log.finish(Outcome::Stopped("full")).unwrap_err();
     let LogError::Write { path, reason } = &e;
     assert_eq!(path, "out/run.mcap.partial");
@@ -356,7 +431,11 @@ fn a_panic_still_leaves_a_valid_file() {
     let r = std::panic::catch_unwind(|| {
         let mut f = padsim_log::McapFile::create(&path, &s.log, s.run.step_s, &meta()).unwrap();
         f.log().begin(&layout);
-        let ch = layout.channels.iter().position(|c| c.topic == "/platform/error_angle").unwrap();
+        let ch = layout
+            .channels
+            .iter()
+            .position(|c| c.topic == "/platform/error_angle")
+            .unwrap();
         for k in 1..=1000u64 {
             f.log().record(ch, k * 50, &[1e-6, 2e-6, 3e-6]);
         }
@@ -364,7 +443,9 @@ fn a_panic_still_leaves_a_valid_file() {
     });
     assert!(r.is_err());
     let bytes = std::fs::read(&partial).unwrap();
-    let summary = mcap::Summary::read(&bytes).unwrap().expect("the summary was written on unwind");
+    let summary = mcap::Summary::read(&bytes)
+        .unwrap()
+        .expect("the summary was written on unwind");
     assert_eq!(summary.stats.unwrap().message_count, 1000 + 1);
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -376,5 +457,9 @@ fn the_size_estimate_bounds_the_file() {
     let est = padsim_log::estimate_bytes(&l.layout, &s.log, &meta());
     assert!(est >= l.bytes.len() as u64, "{est} < {}", l.bytes.len());
     // Uncompressed, within a small factor of the real size.
-    assert!(est < 20 * l.bytes.len() as u64, "{est} vs {}", l.bytes.len());
+    assert!(
+        est < 20 * l.bytes.len() as u64,
+        "{est} vs {}",
+        l.bytes.len()
+    );
 }

@@ -272,7 +272,8 @@ impl PlatformBuild {
     /// [`PlatformBuild::exports`].
     pub fn export_output(&mut self, name: &str, block: BlockId, port: &str) {
         self.builder.export_output(name, block, port);
-        self.exports.push((name.to_string(), block, port.to_string()));
+        self.exports
+            .push((name.to_string(), block, port.to_string()));
     }
 
     /// Check and freeze the diagram.

@@ -71,15 +71,14 @@ pub use instrument::{
 };
 pub use procedure::{Estimator, Procedure, ProcedureDef, RunGeometry, Signal};
 pub use report::{BandRow, BandTable, Metric, Prediction, RunMetadata, RunReport, git_revision};
-pub use runlog::{
-    EventLevel, LogChannel, LogField, LogFrame, LogKind, LogLayout, RunLog, log_diagram,
-    log_layout,
-};
 pub use run::{
     DesignPrediction, FullSpectrum, LinearView, PROGRESS_INTERVAL_STEPS, Prepared, SignalObserver,
     Source, band_table, build_diagram, check_before_run, ground_full_spectra, ground_response,
     is_linear, linear_view, predict, predicted_bands, prepare, run, run_logged, run_observed,
     run_with_progress,
+};
+pub use runlog::{
+    EventLevel, LogChannel, LogField, LogFrame, LogKind, LogLayout, RunLog, log_diagram, log_layout,
 };
 pub use spec::{
     ChannelOverride, ChannelOverrides, IntegratorName, LogChannelSpec, LogSpec, MCAP_MAX_SPAN_NS,

@@ -21,8 +21,8 @@ use crate::predict::{
     fold_frequency, sinc2,
 };
 use crate::procedure::{Estimator, RunGeometry, Signal};
-use crate::runlog::{EventLevel, LogTaps, RunLog};
 use crate::report::{BandRow, BandTable, Metric, Prediction, RunMetadata, RunReport};
+use crate::runlog::{EventLevel, LogTaps, RunLog};
 use crate::spec::{RunSpec, bad};
 
 /// Images of the ground stream (multiples of its rate) included in what a run sees.

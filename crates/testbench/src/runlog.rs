@@ -176,8 +176,7 @@ pub fn display_unit(si: &str) -> (String, f64) {
 /// `m_per_s2`.
 pub fn unit_slug(unit: &str) -> String {
     let mut out = String::new();
-    let mut chars = unit.chars().peekable();
-    while let Some(c) = chars.next() {
+    for c in unit.chars() {
         match c {
             '/' => out.push_str("_per_"),
             '^' => {}
@@ -221,6 +220,10 @@ fn topic_of(path: &str) -> String {
     format!("/{}", path.trim_start_matches('/').replace('.', "p"))
 }
 
+/// An exported output logged as a channel: output, topic, description, and its unit and SI
+/// per unit when the output's own unit is not the one to show.
+type ExportedChannel<'a> = (&'a str, &'a str, &'a str, Option<(String, f64)>);
+
 /// A channel under construction: topic, description, kind, fields, taps and its rate's default.
 struct Pending {
     topic: String,
@@ -260,14 +263,27 @@ pub fn log_diagram(spec: &RunSpec) -> Result<(PlatformDiagram, LogLayout), Testb
     };
     let motion_channels = |stage: &str, what: &str, m: Motion| {
         [
-            ("attitude", m.attitude, format!("{what}: attitude from the local level (tilt about north, about east, azimuth)")),
+            (
+                "attitude",
+                m.attitude,
+                format!(
+                    "{what}: attitude from the local level (tilt about north, about east, azimuth)"
+                ),
+            ),
             ("rate", m.rate, format!("{what}: angular rate")),
-            ("accel", m.accel, format!("{what}: acceleration relative to the Earth, local frame (gravity excluded)")),
+            (
+                "accel",
+                m.accel,
+                format!(
+                    "{what}: acceleration relative to the Earth, local frame (gravity excluded)"
+                ),
+            ),
         ]
         .map(|(port, r, d)| (format!("/{stage}/{port}"), r, d))
     };
     let ground = pb.ground;
-    let mut groups: Vec<(String, PortRef, String)> = motion_channels("ground", "the ground", ground).into();
+    let mut groups: Vec<(String, PortRef, String)> =
+        motion_channels("ground", "the ground", ground).into();
     let n_stages = pb.stages.len();
     for (name, m) in pb.stages.iter().take(n_stages.saturating_sub(1)) {
         groups.extend(motion_channels(name, &format!("stage `{name}`"), *m));
@@ -292,14 +308,19 @@ pub fn log_diagram(spec: &RunSpec) -> Result<(PlatformDiagram, LogLayout), Testb
     used.insert((top.attitude.block.index(), top.attitude.port.to_string()));
     used.insert((top.rate.block.index(), top.rate.port.to_string()));
     let (ind_unit, ind_si) = spec.instrument.def().report_unit();
-    let exported: [(&str, &str, &str, Option<(String, f64)>); 5] = [
+    let exported: [ExportedChannel; 5] = [
         (
             ATTITUDE_OUTPUT,
             "/platform/error_angle",
             "the platform error angle δ: the top stage's tilt from the true vertical about north (x) and east (y), and its azimuth (z)",
             None,
         ),
-        (RATE_OUTPUT, "/platform/rate", "the top stage's angular rate", None),
+        (
+            RATE_OUTPUT,
+            "/platform/rate",
+            "the top stage's angular rate",
+            None,
+        ),
         (
             SPECIFIC_FORCE_OUTPUT,
             "/platform/specific_force",
@@ -429,7 +450,9 @@ pub fn log_diagram(spec: &RunSpec) -> Result<(PlatformDiagram, LogLayout), Testb
     let d = &pd.diagram;
     let out_tap = |name: &str, size: usize| -> Vec<Tap> {
         let index = d.output_index(name).expect("exported");
-        (0..size).map(|element| Tap::Output { index, element }).collect()
+        (0..size)
+            .map(|element| Tap::Output { index, element })
+            .collect()
     };
     let mut all: Vec<Pending> = Vec::new();
     for mut p in pending {
@@ -505,7 +528,9 @@ pub fn log_diagram(spec: &RunSpec) -> Result<(PlatformDiagram, LogLayout), Testb
     });
     all.push(Pending {
         topic: SCENE_TOPIC.into(),
-        description: "the 3D scene: the ground, each stage's plate and the instrument, each in its frame".into(),
+        description:
+            "the 3D scene: the ground, each stage's plate and the instrument, each in its frame"
+                .into(),
         kind: LogKind::Scene,
         fields: Vec::new(),
         taps: Vec::new(),
@@ -519,7 +544,11 @@ pub fn log_diagram(spec: &RunSpec) -> Result<(PlatformDiagram, LogLayout), Testb
         if !seen.insert(p.topic.clone()) {
             return Err(bad(
                 "log",
-                format!("two channels of design `{}` on topic `{}`", spec.platform.name(), p.topic),
+                format!(
+                    "two channels of design `{}` on topic `{}`",
+                    spec.platform.name(),
+                    p.topic
+                ),
             ));
         }
         let over = spec.log.channels.get(&p.topic);
@@ -599,7 +628,10 @@ pub fn check_log_channels(spec: &RunSpec) -> Result<(), TestbenchError> {
             let list: Vec<&str> = known.iter().map(String::as_str).collect();
             return Err(bad(
                 &format!("log.channels.\"{topic}\""),
-                format!("is not a topic of this scenario's runs (topics: {})", list.join(", ")),
+                format!(
+                    "is not a topic of this scenario's runs (topics: {})",
+                    list.join(", ")
+                ),
             ));
         }
     }
@@ -646,7 +678,12 @@ impl LogTaps {
             .map(|c| (c.decimation, c.decimation, c.taps.clone()))
             .collect();
         let next = due.iter().map(|d| d.0).min().unwrap_or(u64::MAX);
-        let width = layout.channels.iter().map(|c| c.fields.len()).max().unwrap_or(0);
+        let width = layout
+            .channels
+            .iter()
+            .map(|c| c.fields.len())
+            .max()
+            .unwrap_or(0);
         LogTaps {
             due,
             next,

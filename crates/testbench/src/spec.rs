@@ -403,7 +403,10 @@ impl LogSpec {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(bad(key, format!("must be finite and > 0 ({unit}), got {v}")))
+                Err(bad(
+                    key,
+                    format!("must be finite and > 0 ({unit}), got {v}"),
+                ))
             }
         };
         positive("log.rate_hz", self.rate_hz, "Hz")?;

@@ -20,7 +20,10 @@ fn a_run_past_the_mcap_time_limit_is_refused_unless_the_log_time_is_coarser() {
     assert!((MCAP_MAX_SPAN_NS / 86_400e9 - 93.8).abs() < 0.05);
     s.run.duration_s = 100.0 * 86_400.0;
     let e = err(&s);
-    assert!(e.starts_with("`run.duration_s` 8640000 s is 100.0 days of log time"), "{e}");
+    assert!(
+        e.starts_with("`run.duration_s` 8640000 s is 100.0 days of log time"),
+        "{e}"
+    );
     assert!(e.contains("log.time_scale >= 2"), "{e}");
     s.log.time_scale = 2.0;
     s.validate().unwrap();
@@ -87,10 +90,14 @@ fn rates_are_whole_numbers_of_steps_and_topics_are_checked() {
     assert_eq!(l.channel("/tf").unwrap().kind, LogKind::Transforms);
     assert_eq!(l.total_steps, 70_000);
     check_before_run(&s).unwrap();
-    s.log.channels.insert("/platform/error_angel".into(), LogChannelSpec::default());
+    s.log
+        .channels
+        .insert("/platform/error_angel".into(), LogChannelSpec::default());
     let e = check_before_run(&s).unwrap_err().to_string();
     assert!(
-        e.starts_with("`log.channels.\"/platform/error_angel\"` is not a topic of this scenario's runs"),
+        e.starts_with(
+            "`log.channels.\"/platform/error_angel\"` is not a topic of this scenario's runs"
+        ),
         "{e}"
     );
     assert!(e.contains("/platform/error_angle"), "{e}");
