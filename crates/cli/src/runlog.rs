@@ -319,3 +319,65 @@ pub fn copy_logs(from: &Path, to: &Path) -> Result<usize> {
     }
     Ok(copied)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_log_larger_than_the_free_space_is_refused_before_the_run() {
+        let dir = std::env::temp_dir();
+        let free = free_space(&dir).unwrap();
+        check_space(&dir, free / 2, "a log").unwrap();
+        let e = check_space(&dir, free.saturating_add(1 << 30), "the run log(s)")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("not enough free space for the run log(s)"),
+            "{e}"
+        );
+        assert!(e.contains("estimated before compression"), "{e}");
+    }
+
+    #[test]
+    fn each_run_of_a_scenario_has_its_log_and_metadata() {
+        let spec = padsim_scenario::default_scenario().spec;
+        let dir = Path::new("out");
+        let logs = plan(
+            &spec,
+            &Source {
+                file: None,
+                run_id: None,
+            },
+            dir,
+        )
+        .unwrap();
+        let names: Vec<String> = logs.iter().map(|l| l.path.display().to_string()).collect();
+        assert_eq!(names, ["out/run.mcap", "out/run-1-bare-floor.mcap"]);
+        let info = &logs[0].meta.records[0].1;
+        assert_eq!(info["seed"], "1");
+        assert_eq!(info["padsim_version"], env!("CARGO_PKG_VERSION"));
+        assert_eq!(
+            info["scenario_file"],
+            padsim_scenario::DEFAULT_SCENARIO_NAME
+        );
+        let resolved = &logs[1].meta.records[1].1["resolved.toml"];
+        assert!(resolved.contains("name = \"bare-floor\""), "{resolved}");
+        assert_eq!(logs[0].meta.attachments[0].0, "default.toml");
+        assert!(logs.iter().all(|l| l.bytes > 0));
+        let mut off = spec.clone();
+        off.log.enabled = false;
+        assert!(
+            plan(
+                &off,
+                &Source {
+                    file: None,
+                    run_id: None
+                },
+                dir
+            )
+            .unwrap()
+            .is_empty()
+        );
+    }
+}
