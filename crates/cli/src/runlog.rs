@@ -166,12 +166,11 @@ pub fn human_bytes(bytes: u64) -> String {
 }
 
 /// SIGINT and SIGTERM turned into a stop flag while it lives (a second signal ends the
-/// process at once); the handlers are removed when it is dropped.
+/// process at once); once it is dropped, a signal ends the process at once.
 #[derive(Debug)]
 pub struct StopSignals {
     flag: Arc<AtomicBool>,
     which: Arc<AtomicUsize>,
-    ids: Vec<signal_hook::SigId>,
 }
 
 impl StopSignals {
@@ -183,23 +182,16 @@ impl StopSignals {
         use signal_hook::consts::{SIGINT, SIGTERM};
         let flag = Arc::new(AtomicBool::new(false));
         let which = Arc::new(AtomicUsize::new(0));
-        let mut ids = Vec::new();
         for sig in [SIGINT, SIGTERM] {
             // A second signal while the first is being handled exits at once (code 1).
-            ids.push(
-                signal_hook::flag::register_conditional_shutdown(sig, 1, flag.clone())
-                    .context("cannot install a signal handler")?,
-            );
-            ids.push(
-                signal_hook::flag::register(sig, flag.clone())
-                    .context("cannot install a signal handler")?,
-            );
-            ids.push(
-                signal_hook::flag::register_usize(sig, which.clone(), sig as usize)
-                    .context("cannot install a signal handler")?,
-            );
+            signal_hook::flag::register_conditional_shutdown(sig, 1, flag.clone())
+                .context("cannot install a signal handler")?;
+            signal_hook::flag::register(sig, flag.clone())
+                .context("cannot install a signal handler")?;
+            signal_hook::flag::register_usize(sig, which.clone(), sig as usize)
+                .context("cannot install a signal handler")?;
         }
-        Ok(StopSignals { flag, which, ids })
+        Ok(StopSignals { flag, which })
     }
 
     /// The flag the runs look at.
@@ -220,9 +212,9 @@ impl StopSignals {
 
 impl Drop for StopSignals {
     fn drop(&mut self) {
-        for id in self.ids.drain(..) {
-            signal_hook::low_level::unregister(id);
-        }
+        // The runs are over: with the flag set, the next signal takes the conditional
+        // shutdown, as a second one does (exit code 1), instead of being only noted.
+        self.flag.store(true, Ordering::Relaxed);
     }
 }
 

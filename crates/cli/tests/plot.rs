@@ -281,7 +281,10 @@ fn run_writes_its_figures_unless_told_not_to() {
         assert_eq!(png_size(&dir.join(n)), (800, 500), "{n}");
     }
     let quiet = tmp_dir("run-no-plots");
-    assert_eq!(run(&quiet, &["--no-plots"]), ["report.json"]);
+    assert_eq!(
+        run(&quiet, &["--no-plots"]),
+        ["report.json", "run-1-bare-floor.mcap", "run.mcap"]
+    );
 }
 
 #[test]

@@ -171,6 +171,7 @@ pub struct McapLog<W: Write + Seek> {
     messages: u64,
     last_t_ns: u64,
     last_step: u64,
+    total_steps: u64,
 }
 
 impl<W: Write + Seek> std::fmt::Debug for McapLog<W> {
@@ -258,6 +259,7 @@ impl<W: Write + Seek> McapLog<W> {
             messages: 0,
             last_t_ns: spec.epoch_ns,
             last_step: 0,
+            total_steps: 0,
         })
     }
 
@@ -442,7 +444,10 @@ impl<W: Write + Seek> McapLog<W> {
     /// # Errors
     /// The first write error of the run, or one finishing the file.
     pub fn finish(mut self, outcome: Outcome) -> Result<(W, LogSummary), LogError> {
-        let step = self.last_step;
+        let step = match outcome {
+            Outcome::Completed(_) => self.last_step.max(self.total_steps),
+            Outcome::Stopped(_) => self.last_step,
+        };
         let t = self.log_time_ns(step);
         let status = match outcome {
             Outcome::Completed(report) => {
@@ -528,6 +533,7 @@ impl<W: Write + Seek> McapLog<W> {
 
 impl<W: Write + Seek> RunLog for McapLog<W> {
     fn begin(&mut self, layout: &LogLayout) {
+        self.total_steps = layout.total_steps;
         // The scene: a slab per frame below the instrument, the instrument a small box.
         let n_frames = layout.frames.len();
         for (i, f) in layout.frames.iter().enumerate() {
