@@ -244,7 +244,15 @@ pub fn run_logged(
     let write_error = file.log().error().map(|e| e.to_string());
     match result {
         Ok(report) => {
-            file.finish(Outcome::Completed(&report))?;
+            let summary = file.finish(Outcome::Completed(&report))?;
+            if summary.wall_closed_chunks > 0 {
+                eprintln!(
+                    "note: {}: {} chunk(s) closed by the wall-time guard (log.flush_wall_s): the \
+                     file's chunk boundaries depend on this machine's speed (its messages do not)",
+                    target.path.display(),
+                    summary.wall_closed_chunks
+                );
+            }
             Ok(report)
         }
         Err(TestbenchError::Interrupted { t_s, .. }) => {
