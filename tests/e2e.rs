@@ -2,8 +2,9 @@
 //! procedure → report, each against an independent reference (the linear analysis of the
 //! same diagram, the note's closed forms, the frequency-domain prediction with its computed
 //! statistical error); the scenario files' strict errors through the real binary; batches
-//! (sweeps, resumption, shards) through the real binary; and the hardening corpus (bad
-//! invocations of every command, random argument mixes, interrupted runs).
+//! (sweeps, resumption, shards) and run logs (a killed run's MCAP, determinism) through the
+//! real binary; and the hardening corpus (bad invocations of every command, random argument
+//! mixes, interrupted runs).
 
 mod e2e {
     pub mod active_over_passive;
@@ -15,6 +16,7 @@ mod e2e {
     pub mod drift_test;
     pub mod gyro_accel_servo;
     pub mod hardening;
+    pub mod mcap;
     pub mod mit_response;
     pub mod nortronics_blend;
     pub mod paper;

@@ -329,7 +329,10 @@ pub fn estimate(cmd: &Command) -> Option<(&'static str, Estimate)> {
                         .into_iter()
                         .flatten()
                         .map(|p| (p.clone(), REPORT_BYTES))
-                        .chain(d.update_baseline.then(|| (d.baseline.clone(), REPORT_BYTES)))
+                        .chain(
+                            d.update_baseline
+                                .then(|| (d.baseline.clone(), REPORT_BYTES)),
+                        )
                         .collect(),
                     memory_bytes: RUN_MEMORY * 8,
                     // The full bench: fourteen runs of up to 12 simulated hours.

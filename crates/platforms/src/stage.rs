@@ -139,6 +139,14 @@ pub struct PlatformBuild {
     gravity: Option<BlockId>,
     /// The top stage's specific force, once asked for, and the motion it was made for.
     specific_force: Option<(Motion, PortRef)>,
+    /// The stages added so far, each named with the motion of what it carries, bottom up
+    /// ([`PlatformBuild::stage`]); the ground is not listed (its motion is
+    /// [`PlatformBuild::ground`]). The last is the top stage. For run logs (a frame per stage).
+    pub stages: Vec<(String, Motion)>,
+    /// The ground's motion.
+    pub ground: Motion,
+    /// The outputs exported through [`PlatformBuild::export_output`]: name, block, port.
+    pub exports: Vec<(String, BlockId, String)>,
 }
 
 impl PlatformBuild {
@@ -157,8 +165,19 @@ impl PlatformBuild {
             disturbances: Vec::new(),
             only: None,
             gravity: None,
+            stages: Vec::new(),
+            ground: top,
+            exports: Vec::new(),
             specific_force: None,
         }
+    }
+
+    /// Record a stage named `name` carrying a body of motion `motion` (in
+    /// [`PlatformBuild::stages`]) and return the motion: a stage builder ends with
+    /// `Ok(pb.stage(name, motion))`.
+    pub fn stage(&mut self, name: &str, motion: Motion) -> Motion {
+        self.stages.push((name.to_string(), motion));
+        motion
     }
 
     /// Feed the constant vector `values` into `to.in_port`, as the exported input `name`
@@ -284,12 +303,17 @@ impl PlatformBuild {
     pub fn export_top(&mut self) {
         let top = self.top;
         let f = self.top_specific_force();
-        self.builder
-            .export_output(ATTITUDE_OUTPUT, top.attitude.block, top.attitude.port);
-        self.builder
-            .export_output(RATE_OUTPUT, top.rate.block, top.rate.port);
-        self.builder
-            .export_output(SPECIFIC_FORCE_OUTPUT, f.block, f.port);
+        self.export_output(ATTITUDE_OUTPUT, top.attitude.block, top.attitude.port);
+        self.export_output(RATE_OUTPUT, top.rate.block, top.rate.port);
+        self.export_output(SPECIFIC_FORCE_OUTPUT, f.block, f.port);
+    }
+
+    /// Export output port `port` of `block` as the diagram output `name`, recorded in
+    /// [`PlatformBuild::exports`].
+    pub fn export_output(&mut self, name: &str, block: BlockId, port: &str) {
+        self.builder.export_output(name, block, port);
+        self.exports
+            .push((name.to_string(), block, port.to_string()));
     }
 
     /// Check and freeze the diagram.

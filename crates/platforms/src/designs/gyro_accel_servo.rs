@@ -684,11 +684,12 @@ fn build_stage_unchecked(
         );
     }
     let at = |port| PortRef { block: drive, port };
-    Ok(Motion {
+    let motion = Motion {
         attitude: at(dp::ATTITUDE),
         rate: at(dp::RATE),
         accel: at(dp::ACCEL),
-    })
+    };
+    Ok(pb.stage(prefix, motion))
 }
 
 impl GyroAccelServoParams {

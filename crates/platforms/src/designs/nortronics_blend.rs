@@ -719,7 +719,7 @@ fn build_stage_with_earth_rate(
             "angular_accel",
         );
     }
-    Ok(platform)
+    Ok(pb.stage("blend", platform))
 }
 
 impl DesignDef for NortronicsBlendParams {
