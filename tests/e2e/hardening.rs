@@ -919,6 +919,18 @@ pub const CORPUS: &[Case] = &[
     ),
     case(UnclearMessage, &["run", "missing.toml"], 1, "missing.toml"),
     case(UnclearMessage, &["merge", "adir", "-o", "mdir"], 1, "adir"),
+    case(
+        UnclearMessage,
+        &["bench", "designs", "--set", "nonsense"],
+        1,
+        "expected DESIGN:KEY=VALUE",
+    ),
+    case(
+        UnclearMessage,
+        &["bench", "designs", "--design", "no-such"],
+        1,
+        "unknown design `no-such`",
+    ),
     case(UnclearMessage, &["validate"], 2, "required"),
     // ---- real-world inputs that were refused ----
     case(WrongRefusal, &["psd", "good300.csv"], 0, "at 300 Hz"),
@@ -1602,10 +1614,13 @@ fn an_interrupted_run_keeps_its_previous_report() {
         std::fs::read_to_string(dir.join("out/report.json")).unwrap(),
         "{}\n"
     );
+    // The report and, beside it, the run logs the stopped run finished cleanly (a log is a
+    // readable prefix by its own rule); no temporary file.
     let left: Vec<_> = std::fs::read_dir(dir.join("out"))
         .unwrap()
         .flatten()
-        .map(|e| e.file_name())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.ends_with(".mcap"))
         .collect();
-    assert_eq!(left.len(), 1, "{left:?}");
+    assert_eq!(left, ["report.json"], "{left:?}");
 }

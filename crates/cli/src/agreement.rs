@@ -3,8 +3,8 @@
 //! whose step passed the checks but whose result departs from what the same diagram predicts
 //! does not exit 0 silently.
 //!
-//! [`disagreements`] gives one line per such metric, for `padsim run` and `padsim batch` to
-//! print as `warning:` lines after their tables.
+//! [`disagreements`] gives one line per such metric; `padsim run` prints them as `warning:`
+//! lines after its table (a batch's summary carries every z already).
 
 use padsim_testbench::RunReport;
 

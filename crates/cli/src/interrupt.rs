@@ -29,6 +29,7 @@ use std::time::Duration;
 pub const GRACE: Duration = Duration::from_millis(300);
 
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+static DEFERRED: AtomicBool = AtomicBool::new(false);
 static SIGNAL: AtomicI32 = AtomicI32::new(0);
 static PIPE_DEFAULT: AtomicBool = AtomicBool::new(true);
 static PENDING: Mutex<Vec<Pending>> = Mutex::new(Vec::new());
@@ -96,13 +97,30 @@ pub fn install() -> std::io::Result<()> {
                     exit_now(SIGNAL.load(Ordering::SeqCst));
                 }
                 SIGNAL.store(sig, Ordering::SeqCst);
-                std::thread::spawn(move || {
-                    std::thread::sleep(GRACE);
-                    exit_now(sig);
-                });
+                if !DEFERRED.load(Ordering::SeqCst) {
+                    std::thread::spawn(move || {
+                        std::thread::sleep(GRACE);
+                        exit_now(sig);
+                    });
+                }
             }
         })?;
     Ok(())
+}
+
+/// While `on`, a first signal does not end the process after the grace period: the work in
+/// progress stops by itself (a logged run finishes its log cleanly) and its command then calls
+/// [`exit_if_requested`]. A second signal still exits at once.
+pub fn defer(on: bool) {
+    DEFERRED.store(on, Ordering::SeqCst);
+}
+
+/// After deferred work: if a signal arrived, report it (what was not written) and exit with
+/// 128 + the signal, as the grace period would have.
+pub fn exit_if_requested() {
+    if requested() {
+        exit_now(SIGNAL.load(Ordering::SeqCst));
+    }
 }
 
 /// Whether a signal has arrived.

@@ -172,6 +172,8 @@ pub fn run(a: RunArgs) -> Result<()> {
     let signals = if logs.is_empty() {
         None
     } else {
+        // The logged runs stop by themselves on SIGINT/SIGTERM and finish their logs.
+        crate::interrupt::defer(true);
         Some(crate::runlog::StopSignals::install()?)
     };
     let names: Vec<&str> = runs.iter().map(|r| r.platform.name()).collect();
@@ -191,7 +193,7 @@ pub fn run(a: RunArgs) -> Result<()> {
         .map(|r| (r.run.duration_s / r.run.step_s).round() as u64)
         .sum();
     let bar = crate::progress_bar(total_steps, "simulating");
-    let reports: Vec<RunReport> = runs
+    let reports: Result<Vec<RunReport>> = runs
         .par_iter()
         .enumerate()
         .map(|(k, r)| {
@@ -217,14 +219,25 @@ pub fn run(a: RunArgs) -> Result<()> {
             }
             .with_context(|| format!("design `{}`", r.platform.name()))
         })
-        .collect::<Result<_>>()?;
+        .collect::<Result<_>>();
     bar.finish_and_clear();
+    if signals.is_some() && crate::interrupt::requested() {
+        // Where the runs stopped and that their logs were finished; then what was not written.
+        if let Err(e) = &reports {
+            eprintln!("error: {e:#}");
+        }
+        crate::interrupt::exit_if_requested();
+    }
+    let reports = reports?;
     drop(signals);
     for l in &logs {
         eprintln!("run log written to {}", l.path.display());
     }
     let wall_s = started.elapsed().as_secs_f64();
     print_reports(&reports);
+    for w in crate::agreement::disagreements(&reports) {
+        eprintln!("warning: {w}");
+    }
     eprintln!(
         "{} run(s) of {} s simulated in {wall_s:.2} s wall ({:.0} simulated s per wall s, all runs together)",
         reports.len(),
