@@ -17,7 +17,8 @@ use std::sync::Arc;
 
 use crate::PlatformError;
 use crate::blocks::{
-    GroundInputs, GroundSource, SpecificForce, ground_ports, specific_force_ports,
+    GroundInputs, GroundSource, LevelingDrive, SpecificForce, drive_ports, ground_ports,
+    specific_force_ports,
 };
 use crate::frame::STANDARD_GRAVITY_M_S2;
 
@@ -170,6 +171,33 @@ impl PlatformBuild {
             exports: Vec::new(),
             specific_force: None,
         }
+    }
+
+    /// Add a [`LevelingDrive`] named `name` carried by a base of motion `base` (its base
+    /// attitude, rate and acceleration ports connected): the two-axis drive every leveling
+    /// stage sits on. Its drive inputs are the stage's to connect.
+    pub fn leveling_drive(&mut self, name: impl Into<String>, base: Motion) -> BlockId {
+        let drive = self.builder.add(name, LevelingDrive);
+        let b = &mut self.builder;
+        b.connect(
+            base.attitude.block,
+            base.attitude.port,
+            drive,
+            drive_ports::BASE_ATTITUDE,
+        );
+        b.connect(
+            base.rate.block,
+            base.rate.port,
+            drive,
+            drive_ports::BASE_RATE,
+        );
+        b.connect(
+            base.accel.block,
+            base.accel.port,
+            drive,
+            drive_ports::BASE_ACCEL,
+        );
+        drive
     }
 
     /// Record a stage named `name` carrying a body of motion `motion` (in

@@ -89,9 +89,7 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 use crate::PlatformError;
-use crate::blocks::{
-    CaseAxes, LevelingDrive, LevelingServo, SpecificForce, drive_ports, specific_force_ports,
-};
+use crate::blocks::{CaseAxes, LevelingServo, SpecificForce, drive_ports, specific_force_ports};
 use crate::designs::LeadLagParams;
 use crate::designs::passive_inertia::format_poles;
 use crate::frame::{
@@ -575,19 +573,11 @@ fn build_stage_unchecked(
     use drive_ports as dp;
     use specific_force_ports as sf;
     let g = STANDARD_GRAVITY_M_S2;
-    let drive = pb.builder.add(format!("{prefix}/drive"), LevelingDrive);
+    let drive = pb.leveling_drive(format!("{prefix}/drive"), base);
     let force = pb
         .builder
         .add(format!("{prefix}/specific_force"), SpecificForce);
     let b = &mut pb.builder;
-    b.connect(
-        base.attitude.block,
-        base.attitude.port,
-        drive,
-        dp::BASE_ATTITUDE,
-    );
-    b.connect(base.rate.block, base.rate.port, drive, dp::BASE_RATE);
-    b.connect(base.accel.block, base.accel.port, drive, dp::BASE_ACCEL);
     b.connect(drive, dp::ATTITUDE, force, sf::ATTITUDE);
     b.connect(drive, dp::ACCEL, force, sf::ACCEL);
     pb.feed_constant(&format!("{prefix}/gravity"), vec![g], force, sf::GRAVITY);

@@ -6,7 +6,7 @@ use padsim_sensors::{LevelVial, LevelVialParams};
 use serde::{Deserialize, Serialize};
 
 use crate::PlatformError;
-use crate::blocks::{LevelingDrive, LevelingServo, drive_ports};
+use crate::blocks::{LevelingServo, drive_ports};
 use crate::stage::{DesignDef, Motion, PlatformBuild, PortRef};
 
 /// The registry name.
@@ -192,26 +192,7 @@ pub fn build_stage(
     pb: &mut PlatformBuild,
     base: Motion,
 ) -> Result<Motion, PlatformError> {
-    let drive = pb.builder.add("drive", LevelingDrive);
-    let b = &mut pb.builder;
-    b.connect(
-        base.attitude.block,
-        base.attitude.port,
-        drive,
-        drive_ports::BASE_ATTITUDE,
-    );
-    b.connect(
-        base.rate.block,
-        base.rate.port,
-        drive,
-        drive_ports::BASE_RATE,
-    );
-    b.connect(
-        base.accel.block,
-        base.accel.port,
-        drive,
-        drive_ports::BASE_ACCEL,
-    );
+    let drive = pb.leveling_drive("drive", base);
     let lead_lag = p
         .network
         .as_ref()

@@ -62,7 +62,7 @@ use padsim_sensors::{RateIntegratingGyro, RateIntegratingGyroParams};
 use serde::{Deserialize, Serialize};
 
 use crate::PlatformError;
-use crate::blocks::{CaseAxes, LevelingDrive, LevelingServo, drive_ports};
+use crate::blocks::{CaseAxes, LevelingServo, drive_ports};
 use crate::frame::{STANDARD_GRAVITY_M_S2, cross, earth_rate_local};
 use crate::stage::{DesignDef, Motion, PlatformBuild, PortRef};
 
@@ -581,26 +581,7 @@ fn build_stage_with_earth_rate(
     base: Motion,
     omega: [f64; 3],
 ) -> Result<Motion, PlatformError> {
-    let drive = pb.builder.add("drive", LevelingDrive);
-    let b = &mut pb.builder;
-    b.connect(
-        base.attitude.block,
-        base.attitude.port,
-        drive,
-        drive_ports::BASE_ATTITUDE,
-    );
-    b.connect(
-        base.rate.block,
-        base.rate.port,
-        drive,
-        drive_ports::BASE_RATE,
-    );
-    b.connect(
-        base.accel.block,
-        base.accel.port,
-        drive,
-        drive_ports::BASE_ACCEL,
-    );
+    let drive = pb.leveling_drive("drive", base);
     let at = |port| PortRef { block: drive, port };
     let platform = Motion {
         attitude: at(drive_ports::ATTITUDE),
