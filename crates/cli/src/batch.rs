@@ -630,21 +630,7 @@ pub fn run(a: BatchArgs) -> Result<()> {
             out.join("summary.{csv,json,md}").display()
         );
     }
-    if summary.failed > 0 {
-        eprintln!(
-            "error: {} of {} runs failed (listed in {})",
-            summary.failed,
-            summary.listed,
-            out.join("summary.md").display()
-        );
-        return Err(Reported {
-            failed: summary.failed,
-            total: summary.listed,
-            what: "run",
-        }
-        .into());
-    }
-    Ok(())
+    summary.failures(&out)
 }
 
 #[cfg(test)]

@@ -7,7 +7,6 @@ use std::path::PathBuf;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 
-use crate::Reported;
 use crate::summary::Summary;
 
 /// Arguments of `padsim merge`.
@@ -31,7 +30,7 @@ pub struct MergeArgs {
 ///
 /// # Errors
 /// A folder without a summary, shards of different batches, runs no shard lists, a missing
-/// report; [`Reported`] when the merged batch has failed runs.
+/// report; [`crate::Reported`] when the merged batch has failed runs.
 pub fn run(a: MergeArgs) -> Result<()> {
     let out = crate::output::prepare_dir(&a.output)?;
     let mut parts = Vec::new();
@@ -108,19 +107,5 @@ pub fn run(a: MergeArgs) -> Result<()> {
             out.display()
         );
     }
-    if merged.failed > 0 {
-        eprintln!(
-            "error: {} of {} runs failed (listed in {})",
-            merged.failed,
-            merged.listed,
-            out.join("summary.md").display()
-        );
-        return Err(Reported {
-            failed: merged.failed,
-            total: merged.listed,
-            what: "run",
-        }
-        .into());
-    }
-    Ok(())
+    merged.failures(&out)
 }

@@ -220,6 +220,29 @@ pub fn batch_hash<'a>(runs: impl IntoIterator<Item = (&'a str, &'a str)>) -> Str
 }
 
 impl Summary {
+    /// `Ok` when no run failed; else says how many, on one line naming `out`'s `summary.md`,
+    /// and returns [`crate::Reported`] (the exit code says so) — for `batch` and `merge`.
+    ///
+    /// # Errors
+    /// [`crate::Reported`] when any run failed.
+    pub fn failures(&self, out: &std::path::Path) -> anyhow::Result<()> {
+        if self.failed == 0 {
+            return Ok(());
+        }
+        eprintln!(
+            "error: {} of {} runs failed (listed in {})",
+            self.failed,
+            self.listed,
+            out.join("summary.md").display()
+        );
+        Err(crate::Reported {
+            failed: self.failed,
+            total: self.listed,
+            what: "run",
+        }
+        .into())
+    }
+
     /// The summary of `rows` (any order; sorted by index here) of a batch of `runs_total` runs.
     pub fn build(
         batch_hash: String,
