@@ -357,11 +357,12 @@ fn full_spectrum_totals_match_the_independent_script() {
                 (below / want_below - 1.0).abs() < 1e-5,
                 "{metric} below Nyquist"
             );
-            // The whole spectrum: padsim's grid does not resolve the digital filter's narrow
-            // aliases at multiples of the step rate (the script does: 1.9 % of the τ = 10 s mean
-            // square), so it is pinned to 1.5 %.
+            // The whole spectrum, the digital filter's narrow alias peaks at multiples of the
+            // step rate included (1.9 % of the τ = 10 s mean square): padsim's grid breaks at
+            // each of the first eight (`procedure::drift_filter::alias_breakpoints`), the script
+            // integrates every one to 1e4 Hz; the later ones hold ~3e-6 of the total.
             assert!(
-                (total / want_total - 1.0).abs() < 0.015,
+                (total / want_total - 1.0).abs() < 1e-5,
                 "{metric} whole spectrum"
             );
         }

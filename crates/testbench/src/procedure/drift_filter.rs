@@ -156,12 +156,50 @@ impl Estimator for DriftFilterEstimator {
     fn weight(&self, f_hz: f64) -> Option<f64> {
         Some(self.power_response(f_hz))
     }
+    fn breakpoints_hz(&self) -> Vec<f64> {
+        alias_breakpoints(self.tau_s, self.run.step_s)
+    }
     fn trace(&self) -> Option<f64> {
         Some(self.y)
     }
     fn trace_what(&self) -> &'static str {
         "the drift-test filter's output (the filtered indicated error)"
     }
+}
+
+/// Aliases of the pass band resolved by [`alias_breakpoints`]: the recursion's response repeats
+/// every `1/h`, so ground content near each multiple `k/h` (an image of the ground stream's
+/// interpolation, or a continuous ground's own content) folds into the pass band through a peak
+/// of width `1/(2πτ)`. The ground falls steeply above its stream's Nyquist frequency (the site
+/// spectra as `f^−5.33` above 100 Hz, the interpolation's images as `sinc⁸`), so the first
+/// aliases hold all of it that matters.
+pub const RESOLVED_ALIASES: usize = 8;
+
+/// Quadrature breakpoints that resolve the digital filter's alias peaks at `k/h`,
+/// `k = 1 … RESOLVED_ALIASES`: the peak itself and offsets `±w·4^j` from it, `w = 1/(2πτ)` the
+/// peak's half width, from `w/4` out to a quarter of the step rate. Without them a grid of 1/20
+/// decade panels sees the peak (0.016 Hz wide at τ = 10 s) at one node or none, and the
+/// whole-spectrum prediction of the Table I study lost 0.3–0.9 % of its mean square against
+/// the script that integrates each peak (`tools/pins/pins.py`).
+pub fn alias_breakpoints(tau_s: f64, step_s: f64) -> Vec<f64> {
+    let rate_hz = 1.0 / step_s;
+    let w_hz = 1.0 / (2.0 * std::f64::consts::PI * tau_s);
+    let mut offsets = Vec::new();
+    let mut d = 0.25 * w_hz;
+    while d < 0.25 * rate_hz {
+        offsets.push(d);
+        d *= 4.0;
+    }
+    let mut out = Vec::new();
+    for k in 1..=RESOLVED_ALIASES {
+        let c = k as f64 * rate_hz;
+        out.push(c);
+        for &d in &offsets {
+            out.push(c - d);
+            out.push(c + d);
+        }
+    }
+    out
 }
 
 #[cfg(test)]
