@@ -367,7 +367,7 @@ pub struct BatchLogs<'a> {
     /// The batch's output folder.
     pub out: &'a Path,
     /// The signal handlers (SIGINT, SIGTERM: runs in progress stop, their logs finished).
-    pub signals: &'a crate::runlog::StopSignals,
+    pub signals: &'a crate::interrupt::StopGuard,
 }
 
 /// Run one planned run: each of its designs in turn ([`padsim_testbench::run_with_progress`],
@@ -589,14 +589,18 @@ pub fn run(a: BatchArgs) -> Result<()> {
         progress.run_done();
         outcome
     };
-    let signals = crate::runlog::StopSignals::install()?;
+    let signals = crate::interrupt::StopGuard::begin();
     let logs = BatchLogs {
         out: &out,
         signals: &signals,
     };
-    let results = execute(&pending, jobs, &progress, Some(&logs), &finish)?;
-    drop(signals);
+    let results = execute(&pending, jobs, &progress, Some(&logs), &finish);
     progress.finish();
+    // Stopped by a signal: the runs finished so far have their reports and logs (a rerun
+    // resumes from them); no summary of a partial batch is written.
+    crate::interrupt::exit_if_requested();
+    drop(signals);
+    let results = results?;
 
     let mut results = results.into_iter();
     let rows: Vec<RunRow> = selected

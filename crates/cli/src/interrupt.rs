@@ -21,14 +21,16 @@
 //! C tool, instead of failing every later `println!`.
 
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
+use std::sync::{Arc, LazyLock, Mutex};
 use std::time::Duration;
 
 /// How long the watcher lets a command stop by itself after a signal before it exits for it.
 pub const GRACE: Duration = Duration::from_millis(300);
 
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+/// Set by the first SIGINT/SIGTERM; shared (an `Arc`) with work that stops by itself
+/// ([`StopGuard::flag`]: a logged run, a batch's runs).
+static INTERRUPTED: LazyLock<Arc<AtomicBool>> = LazyLock::new(|| Arc::new(AtomicBool::new(false)));
 static DEFERRED: AtomicBool = AtomicBool::new(false);
 static SIGNAL: AtomicI32 = AtomicI32::new(0);
 static PIPE_DEFAULT: AtomicBool = AtomicBool::new(true);
@@ -93,10 +95,12 @@ pub fn install() -> std::io::Result<()> {
         .name("padsim-signals".into())
         .spawn(move || {
             for sig in signals.forever() {
-                if INTERRUPTED.swap(true, Ordering::SeqCst) {
+                if INTERRUPTED.load(Ordering::SeqCst) {
                     exit_now(SIGNAL.load(Ordering::SeqCst));
                 }
+                // The signal first, then the flag: whoever sees the flag can name the signal.
                 SIGNAL.store(sig, Ordering::SeqCst);
+                INTERRUPTED.store(true, Ordering::SeqCst);
                 if !DEFERRED.load(Ordering::SeqCst) {
                     std::thread::spawn(move || {
                         std::thread::sleep(GRACE);
@@ -110,9 +114,48 @@ pub fn install() -> std::io::Result<()> {
 
 /// While `on`, a first signal does not end the process after the grace period: the work in
 /// progress stops by itself (a logged run finishes its log cleanly) and its command then calls
-/// [`exit_if_requested`]. A second signal still exits at once.
+/// [`exit_if_requested`]. A second signal still exits at once. [`StopGuard`] is the scoped form.
 pub fn defer(on: bool) {
     DEFERRED.store(on, Ordering::SeqCst);
+}
+
+/// Work that stops by itself on SIGINT/SIGTERM: while the guard lives the first signal only
+/// sets [`StopGuard::flag`] (the grace period's exit is deferred, a second signal still exits
+/// at once); the command then calls [`exit_if_requested`] once the work has stopped. Dropping
+/// the guard restores the grace period for later signals. The one signal mechanism: the
+/// handlers of [`install`] set the flag, nothing else registers any.
+#[derive(Debug)]
+pub struct StopGuard {
+    _private: (),
+}
+
+impl StopGuard {
+    /// Defer the grace period's exit while the guard lives.
+    pub fn begin() -> StopGuard {
+        defer(true);
+        StopGuard { _private: () }
+    }
+
+    /// The flag the work looks at: set by the first SIGINT/SIGTERM.
+    pub fn flag(&self) -> Arc<AtomicBool> {
+        INTERRUPTED.clone()
+    }
+
+    /// Why the flag is set: `interrupted by SIGINT`, `terminated by SIGTERM`.
+    pub fn reason(&self) -> String {
+        match SIGNAL.load(Ordering::SeqCst) {
+            signal_hook::consts::SIGINT => "interrupted by SIGINT".into(),
+            signal_hook::consts::SIGTERM => "terminated by SIGTERM".into(),
+            0 => "stopped".into(),
+            n => format!("stopped by signal {n}"),
+        }
+    }
+}
+
+impl Drop for StopGuard {
+    fn drop(&mut self) {
+        defer(false);
+    }
 }
 
 /// After deferred work: if a signal arrived, report it (what was not written) and exit with

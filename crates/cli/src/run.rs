@@ -173,8 +173,7 @@ pub fn run(a: RunArgs) -> Result<()> {
         None
     } else {
         // The logged runs stop by themselves on SIGINT/SIGTERM and finish their logs.
-        crate::interrupt::defer(true);
-        Some(crate::runlog::StopSignals::install()?)
+        Some(crate::interrupt::StopGuard::begin())
     };
     let names: Vec<&str> = runs.iter().map(|r| r.platform.name()).collect();
     let s = &spec.run;

@@ -7,7 +7,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::AtomicBool;
 
 use anyhow::{Context, Result, bail};
 use padsim_log::{McapFile, Outcome, RunMeta};
@@ -162,59 +162,6 @@ pub fn human_bytes(bytes: u64) -> String {
         format!("{:.1} MB", b / 1e6)
     } else {
         format!("{:.2} GB", b / 1e9)
-    }
-}
-
-/// SIGINT and SIGTERM turned into a stop flag while it lives (a second signal ends the
-/// process at once); once it is dropped, a signal ends the process at once.
-#[derive(Debug)]
-pub struct StopSignals {
-    flag: Arc<AtomicBool>,
-    which: Arc<AtomicUsize>,
-}
-
-impl StopSignals {
-    /// Install the handlers.
-    ///
-    /// # Errors
-    /// A handler cannot be installed.
-    pub fn install() -> Result<StopSignals> {
-        use signal_hook::consts::{SIGINT, SIGTERM};
-        let flag = Arc::new(AtomicBool::new(false));
-        let which = Arc::new(AtomicUsize::new(0));
-        for sig in [SIGINT, SIGTERM] {
-            // A second signal while the first is being handled exits at once (code 1).
-            signal_hook::flag::register_conditional_shutdown(sig, 1, flag.clone())
-                .context("cannot install a signal handler")?;
-            signal_hook::flag::register(sig, flag.clone())
-                .context("cannot install a signal handler")?;
-            signal_hook::flag::register_usize(sig, which.clone(), sig as usize)
-                .context("cannot install a signal handler")?;
-        }
-        Ok(StopSignals { flag, which })
-    }
-
-    /// The flag the runs look at.
-    pub fn flag(&self) -> Arc<AtomicBool> {
-        self.flag.clone()
-    }
-
-    /// The signal received, if any (`SIGINT`, `SIGTERM`), else why the flag is set.
-    pub fn reason(&self) -> String {
-        match self.which.load(Ordering::Relaxed) {
-            0 => "stopped".to_string(),
-            n if n == signal_hook::consts::SIGINT as usize => "interrupted by SIGINT".into(),
-            n if n == signal_hook::consts::SIGTERM as usize => "terminated by SIGTERM".into(),
-            n => format!("stopped by signal {n}"),
-        }
-    }
-}
-
-impl Drop for StopSignals {
-    fn drop(&mut self) {
-        // The runs are over: with the flag set, the next signal takes the conditional
-        // shutdown, as a second one does (exit code 1), instead of being only noted.
-        self.flag.store(true, Ordering::Relaxed);
     }
 }
 
