@@ -22,7 +22,7 @@ use padsim_testbench::{
     Procedure, RunSpec, Signal, ground_full_spectra, linear_view, paper, quiet_gyro, run,
 };
 
-type C = Complex<f64>;
+pub(crate) type C = Complex<f64>;
 
 // ---------------------------------------------------------------------------------------------
 // Closed forms
@@ -31,7 +31,7 @@ type C = Complex<f64>;
 /// One input column of the ground bus: an acceleration (x north, y east, z down), a rotation
 /// (tilt about north, tilt about east, azimuth) or that rotation's rate.
 #[derive(Clone, Copy, Debug)]
-enum Input {
+pub(crate) enum Input {
     Accel(usize),
     Angle(usize),
     AngleRate(usize),
@@ -40,13 +40,13 @@ enum Input {
 /// The top stage's motion per unit of one input column at `s = j2πf`: attitude (rad) and rate
 /// (rad/s), each about north, east, down.
 #[derive(Clone, Copy, Debug)]
-struct Top {
-    att: [C; 3],
-    rate: [C; 3],
+pub(crate) struct Top {
+    pub(crate) att: [C; 3],
+    pub(crate) rate: [C; 3],
 }
 
-const ZERO: C = C::new(0.0, 0.0);
-const ONE: C = C::new(1.0, 0.0);
+pub(crate) const ZERO: C = C::new(0.0, 0.0);
+pub(crate) const ONE: C = C::new(1.0, 0.0);
 
 impl Top {
     fn still() -> Top {
@@ -65,20 +65,25 @@ impl Top {
     }
 }
 
-/// A design's closed form: how a unit of one ground input column moves its top stage.
-type ClosedForm = fn(Input, C) -> Top;
+/// A design's closed form: how a unit of one ground input column moves its top stage, at
+/// `s = j2πf` and the site's latitude (rad; the control gyros of a design sense the Earth's rate
+/// there).
+type ClosedForm = fn(Input, C, f64) -> Top;
 
 /// The closed form of each design. A new design adds one function here.
 fn closed_form(design: &str) -> Option<ClosedForm> {
     match design {
         "bare-floor" => Some(bare_floor),
         "mit-level-vial" => Some(mit_level_vial),
+        "passive-inertia" => Some(super::pins_b::passive_inertia),
+        "gyro-accel-servo" => Some(super::pins_b::gyro_accel_servo),
+        "active-over-passive" => Some(super::pins_b::active_over_passive),
         _ => None,
     }
 }
 
 /// `bare-floor`: the instrument bolted to the ground; the top stage is the ground.
-fn bare_floor(input: Input, _s: C) -> Top {
+fn bare_floor(input: Input, _s: C, _lat_rad: f64) -> Top {
     let mut t = Top::still();
     match input {
         Input::Accel(_) => {}
@@ -94,7 +99,7 @@ fn bare_floor(input: Input, _s: C) -> Top {
 /// The vial sensing tilt about north lies along east and reads `a_app = −a_east`; the one
 /// sensing tilt about east reads `a_app = +a_north`. The platform's rate is the ground's rate
 /// minus `sφ`; the azimuth follows the ground.
-fn mit_level_vial(input: Input, s: C) -> Top {
+fn mit_level_vial(input: Input, s: C, _lat_rad: f64) -> Top {
     let p = MitLevelVialParams::default();
     let (t1, tc, k) = (
         p.vial.time_constant_s,
@@ -137,7 +142,7 @@ fn mit_level_vial(input: Input, s: C) -> Top {
 /// `k_d = (2ζω_nτ − 1)/h`): `τθ̈_f + (1 + hk_d)θ̇_f + h(k_p − ω_SRA,0)θ_f = hω_IA − τω̇_OA`,
 /// where `ω_SRA,0 = SRA·Ω` is the nominal rate about the spin axis that the float angle turns
 /// into the input axis (eq. 15); the reading is `ω_tg`.
-fn gyro_indicated(top: &Top, lat_rad: f64, s: C) -> C {
+pub(crate) fn gyro_indicated(top: &Top, lat_rad: f64, s: C) -> C {
     let g = quiet_gyro();
     let (tau, h) = (g.time_constant_s, g.gain);
     let wn = 2.0 * PI * g.loop_natural_freq_hz;
@@ -168,7 +173,7 @@ fn gyro_indicated(top: &Top, lat_rad: f64, s: C) -> C {
 }
 
 /// Frequencies of the comparison (Hz): the slow tilts, the MIT loop's resonance, the gyro loop.
-const FREQS_HZ: [f64; 7] = [1e-5, 1e-3, 0.0118, 0.1, 1.0, 3.0, 10.0];
+pub(crate) const FREQS_HZ: [f64; 7] = [1e-5, 1e-3, 0.0118, 0.1, 1.0, 3.0, 10.0];
 
 /// Closeness of padsim's transfer to the closed form: relative 1e-9, plus an absolute `floor`
 /// for entries whose closed form is zero (the bare floor's δ per unit acceleration, the quiet
@@ -178,7 +183,7 @@ const FREQS_HZ: [f64; 7] = [1e-5, 1e-3, 0.0118, 0.1, 1.0, 3.0, 10.0];
 /// mount's `cos 90°` = 6e-17 leaks a north rate into the east input axis — far below every
 /// non-zero entry compared (δ's are ≥ 1e-4, the indicated error's ≥ 1e-12, the azimuth's reach
 /// through the output axis at 1e-5 Hz).
-fn close(got: C, want: C, floor: f64) -> bool {
+pub(crate) fn close(got: C, want: C, floor: f64) -> bool {
     (got - want).norm() <= 1e-9 * want.norm() + floor
 }
 
@@ -208,11 +213,11 @@ fn every_design_transfer_matches_its_closed_form() {
                 for ch in 0..6 {
                     // The channel as the prediction weights it: value + s·rate.
                     let (value, rate) = if ch < 3 {
-                        (form(Input::Accel(ch), s), Top::still())
+                        (form(Input::Accel(ch), s, lat), Top::still())
                     } else {
                         (
-                            form(Input::Angle(ch - 3), s),
-                            form(Input::AngleRate(ch - 3), s),
+                            form(Input::Angle(ch - 3), s, lat),
+                            form(Input::AngleRate(ch - 3), s, lat),
                         )
                     };
                     let combined = value.plus_scaled(s, rate);
@@ -271,13 +276,7 @@ fn every_design_transfer_matches_its_closed_form() {
     // and δ/(a/g) closed forms live in their own files (`delta_over_theta`,
     // `delta_over_accel_g`, pinned against the linearised diagram by their unit tests). A new
     // design must be in one list or the other.
-    const DELTA_ONLY: [&str; 5] = [
-        "nortronics-blend",
-        "pendulum-controlled",
-        "passive-inertia",
-        "gyro-accel-servo",
-        "active-over-passive",
-    ];
+    const DELTA_ONLY: [&str; 2] = ["nortronics-blend", "pendulum-controlled"];
     let unpinned: Vec<&str> = missing
         .iter()
         .map(|m| m.as_ref())
