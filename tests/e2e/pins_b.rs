@@ -99,10 +99,8 @@ fn passive_stage(p: &PassiveInertiaParams, base: &Body, s: C) -> Body {
             axis.translation.natural_freq_hz,
             axis.translation.damping_ratio,
         );
-        let (kt, ct) = stiffness_damping(
-            axis.rotation.natural_freq_hz,
-            axis.rotation.damping_ratio,
-        );
+        let (kt, ct) =
+            stiffness_damping(axis.rotation.natural_freq_hz, axis.rotation.damping_ratio);
         let rho2 = axis.radius_of_gyration_m.powi(2);
         let lambda = ell / rho2;
         let gl = g * ell / rho2;
@@ -168,7 +166,7 @@ fn dot(k: [f64; 3], v: &[C; 3]) -> C {
 /// - the **accelerometer** lies along east for x and north for y, reads
 ///   `m = c₁ f_e/(1 + τa s)` (`f_e` = `f_y` for x, `f_x` for y; c₁ = 1 + scale-factor error),
 ///   and the erection torques the gyro at `ω_cmd = −σ(K/g)·L₁·m` with σ = −1 for x, +1 for y
-///   (so `ω_cmd = −K L₁ (δ + σa/g)/(1 + τa s)` per unit c₁: the apparent tilt);
+///   (so `ω_cmd = −c₁K L₁ (δ + σa/g)/(1 + τa s)`, the apparent tilt `δx − a_y/g`, `δy + a_x/g`);
 /// - the **control gyro** has IA along the axis (north for x, east for y), OA down and
 ///   SRA = OA × IA (east for x, south for y); each case axis `e_i` senses
 ///   `ω_i = (e_i × Ω)·δ + e_i·ω` (Ω = ω_E(cos λ, 0, −sin λ)) and the specific force `f_i = e_i·f`;
@@ -181,8 +179,9 @@ fn dot(k: [f64; 3], v: &[C; 3]) -> C {
 ///
 /// The float angles are affine in φ, `θ = α + Bφ` (α: the base's motion with φ = 0; B's columns:
 /// φ = 1 about one axis on a still base), so `(I − S B) φ = S α`: a 2×2 solve (Cramer). The
-/// other axis enters through the Earth-rate pick-ups (`(e_IA × Ω)·δ`, `Ω_north δy` about OA) and
-/// the IA g-sensitivity (`f_IA` of gyro x is `a_x + gδy`); the azimuth through gyro y's IA
+/// other axis enters through the Earth-rate pick-ups (about IA, `ω_E sin λ·δy` for gyro x and
+/// `−ω_E sin λ·δx` for gyro y; about OA, `Ω_north δy` for gyro x) and the IA g-sensitivity
+/// (`f_IA` of gyro x is `a_x + gδy`, of gyro y `a_y − gδx`); the azimuth through gyro y's IA
 /// (`−Ω_north ψ`) and both OA rates (`ω_z`).
 fn gyro_accel_servo_stage(p: &GyroAccelServoParams, base: &Body, s: C, lat_rad: f64) -> Body {
     let g = STANDARD_GRAVITY_M_S2;
