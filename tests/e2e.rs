@@ -23,6 +23,7 @@ mod e2e {
     pub mod passive_inertia;
     pub mod pendulum_controlled;
     pub mod pins;
+    pub mod pins_a;
     pub mod scenarios;
     pub mod sine_response;
     pub mod sine_run;

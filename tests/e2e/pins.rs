@@ -22,7 +22,7 @@ use padsim_testbench::{
     Procedure, RunSpec, Signal, ground_full_spectra, linear_view, paper, quiet_gyro, run,
 };
 
-type C = Complex<f64>;
+pub(crate) type C = Complex<f64>;
 
 // ---------------------------------------------------------------------------------------------
 // Closed forms
@@ -31,7 +31,7 @@ type C = Complex<f64>;
 /// One input column of the ground bus: an acceleration (x north, y east, z down), a rotation
 /// (tilt about north, tilt about east, azimuth) or that rotation's rate.
 #[derive(Clone, Copy, Debug)]
-enum Input {
+pub(crate) enum Input {
     Accel(usize),
     Angle(usize),
     AngleRate(usize),
@@ -40,13 +40,13 @@ enum Input {
 /// The top stage's motion per unit of one input column at `s = j2πf`: attitude (rad) and rate
 /// (rad/s), each about north, east, down.
 #[derive(Clone, Copy, Debug)]
-struct Top {
-    att: [C; 3],
-    rate: [C; 3],
+pub(crate) struct Top {
+    pub(crate) att: [C; 3],
+    pub(crate) rate: [C; 3],
 }
 
-const ZERO: C = C::new(0.0, 0.0);
-const ONE: C = C::new(1.0, 0.0);
+pub(crate) const ZERO: C = C::new(0.0, 0.0);
+pub(crate) const ONE: C = C::new(1.0, 0.0);
 
 impl Top {
     fn still() -> Top {
@@ -65,20 +65,23 @@ impl Top {
     }
 }
 
-/// A design's closed form: how a unit of one ground input column moves its top stage.
-type ClosedForm = fn(Input, C) -> Top;
+/// A design's closed form: how a unit of one ground input column moves its top stage, at
+/// `s` and the site's latitude (rad; the control gyros' Earth rate).
+type ClosedForm = fn(Input, C, f64) -> Top;
 
 /// The closed form of each design. A new design adds one function here.
 fn closed_form(design: &str) -> Option<ClosedForm> {
     match design {
         "bare-floor" => Some(bare_floor),
         "mit-level-vial" => Some(mit_level_vial),
+        "nortronics-blend" => Some(super::pins_a::nortronics_blend),
+        "pendulum-controlled" => Some(super::pins_a::pendulum_controlled),
         _ => None,
     }
 }
 
 /// `bare-floor`: the instrument bolted to the ground; the top stage is the ground.
-fn bare_floor(input: Input, _s: C) -> Top {
+fn bare_floor(input: Input, _s: C, _lat_rad: f64) -> Top {
     let mut t = Top::still();
     match input {
         Input::Accel(_) => {}
@@ -94,7 +97,7 @@ fn bare_floor(input: Input, _s: C) -> Top {
 /// The vial sensing tilt about north lies along east and reads `a_app = −a_east`; the one
 /// sensing tilt about east reads `a_app = +a_north`. The platform's rate is the ground's rate
 /// minus `sφ`; the azimuth follows the ground.
-fn mit_level_vial(input: Input, s: C) -> Top {
+fn mit_level_vial(input: Input, s: C, _lat_rad: f64) -> Top {
     let p = MitLevelVialParams::default();
     let (t1, tc, k) = (
         p.vial.time_constant_s,
@@ -208,11 +211,11 @@ fn every_design_transfer_matches_its_closed_form() {
                 for ch in 0..6 {
                     // The channel as the prediction weights it: value + s·rate.
                     let (value, rate) = if ch < 3 {
-                        (form(Input::Accel(ch), s), Top::still())
+                        (form(Input::Accel(ch), s, lat), Top::still())
                     } else {
                         (
-                            form(Input::Angle(ch - 3), s),
-                            form(Input::AngleRate(ch - 3), s),
+                            form(Input::Angle(ch - 3), s, lat),
+                            form(Input::AngleRate(ch - 3), s, lat),
                         )
                     };
                     let combined = value.plus_scaled(s, rate);
@@ -271,9 +274,7 @@ fn every_design_transfer_matches_its_closed_form() {
     // and δ/(a/g) closed forms live in their own files (`delta_over_theta`,
     // `delta_over_accel_g`, pinned against the linearised diagram by their unit tests). A new
     // design must be in one list or the other.
-    const DELTA_ONLY: [&str; 5] = [
-        "nortronics-blend",
-        "pendulum-controlled",
+    const DELTA_ONLY: [&str; 3] = [
         "passive-inertia",
         "gyro-accel-servo",
         "active-over-passive",
