@@ -55,7 +55,7 @@ impl Top {
             rate: [ZERO; 3],
         }
     }
-    fn plus_scaled(self, k: C, o: Top) -> Top {
+    pub(crate) fn plus_scaled(self, k: C, o: Top) -> Top {
         let mut t = self;
         for i in 0..3 {
             t.att[i] += k * o.att[i];
@@ -140,7 +140,7 @@ fn mit_level_vial(input: Input, s: C, _lat_rad: f64) -> Top {
 /// `k_d = (2ζω_nτ − 1)/h`): `τθ̈_f + (1 + hk_d)θ̇_f + h(k_p − ω_SRA,0)θ_f = hω_IA − τω̇_OA`,
 /// where `ω_SRA,0 = SRA·Ω` is the nominal rate about the spin axis that the float angle turns
 /// into the input axis (eq. 15); the reading is `ω_tg`.
-fn gyro_indicated(top: &Top, lat_rad: f64, s: C) -> C {
+pub(crate) fn gyro_indicated(top: &Top, lat_rad: f64, s: C) -> C {
     let g = quiet_gyro();
     let (tau, h) = (g.time_constant_s, g.gain);
     let wn = 2.0 * PI * g.loop_natural_freq_hz;
@@ -171,16 +171,20 @@ fn gyro_indicated(top: &Top, lat_rad: f64, s: C) -> C {
 }
 
 /// Frequencies of the comparison (Hz): the slow tilts, the MIT loop's resonance, the gyro loop.
-const FREQS_HZ: [f64; 7] = [1e-5, 1e-3, 0.0118, 0.1, 1.0, 3.0, 10.0];
+pub(crate) const FREQS_HZ: [f64; 7] = [1e-5, 1e-3, 0.0118, 0.1, 1.0, 3.0, 10.0];
 
 /// Closeness of padsim's transfer to the closed form: relative 1e-9, plus an absolute `floor`
 /// for entries whose closed form is zero (the bare floor's δ per unit acceleration, the quiet
 /// gyro's indicated error per unit acceleration, δ per unit ground rate): 1e-10 per unit for δ —
 /// the solve runs through the gyro's states, which reach ~1e7 per unit rate at 1e-5 Hz, and its
 /// round-off leaks ~1e-12 into δ — and 1e-15 (rad/s per unit) for the indicated error — the
-/// mount's `cos 90°` = 6e-17 leaks a north rate into the east input axis — far below every
-/// non-zero entry compared (δ's are ≥ 1e-4, the indicated error's ≥ 1e-12, the azimuth's reach
-/// through the output axis at 1e-5 Hz).
+/// mount's `cos 90°` = 6e-17 leaks a north rate into the east input axis — far below the
+/// non-zero entries per unit angle or rate of `bare-floor` and `mit-level-vial` (δ's are
+/// ≥ 1e-4, the indicated error's ≥ 1e-12, the azimuth's reach through the output axis at
+/// 1e-5 Hz). Not below every entry: δ per unit acceleration (m/s²) falls under the δ floor at
+/// high frequency (`mit-level-vial` 5.7e-10 at 10 Hz, `nortronics-blend` 1.1e-10), and
+/// `nortronics-blend`'s δ/θ₀ is 6e-11 at 1e-5 Hz; `pins_a::transfers_hold_at_the_scale_of_each_column`
+/// pins `pendulum-controlled` and `nortronics-blend` without these floors.
 fn close(got: C, want: C, floor: f64) -> bool {
     (got - want).norm() <= 1e-9 * want.norm() + floor
 }
@@ -274,11 +278,7 @@ fn every_design_transfer_matches_its_closed_form() {
     // and δ/(a/g) closed forms live in their own files (`delta_over_theta`,
     // `delta_over_accel_g`, pinned against the linearised diagram by their unit tests). A new
     // design must be in one list or the other.
-    const DELTA_ONLY: [&str; 3] = [
-        "passive-inertia",
-        "gyro-accel-servo",
-        "active-over-passive",
-    ];
+    const DELTA_ONLY: [&str; 3] = ["passive-inertia", "gyro-accel-servo", "active-over-passive"];
     let unpinned: Vec<&str> = missing
         .iter()
         .map(|m| m.as_ref())

@@ -4,9 +4,11 @@
 //! diagram (the sensors' and blocks' documented equations) with the design's default
 //! parameters — not from padsim's transfer code or the designs' own response helpers.
 //!
-//! Each form solves for the platform's attitude δ itself (not the drive angle φ = θ₀ − δ), so
-//! that where the loop holds the platform far below the ground's motion no difference of two
-//! nearly equal numbers enters.
+//! Each form solves for both the platform's attitude δ and the drive's angle φ = θ₀ − δ (the
+//! platform's rate is ω₀ − sφ), so that no difference of two nearly equal numbers enters where
+//! the loop holds the platform far below the ground's motion (|δ| ≪ |θ₀|) or where the drive
+//! hardly moves (|φ| ≪ |θ₀|: the tilt's own column above the loop's band, whose rate the
+//! instrument reads).
 
 use std::f64::consts::PI;
 
@@ -40,7 +42,8 @@ fn ground(input: Input) -> ([C; 3], [C; 3], [C; 3]) {
 /// (`T = I/C`). With `δ = θ₀ − φ` and `P = MD + KN` (the design's characteristic polynomial):
 ///
 /// ```text
-///   δ = [(MD − 2βω_n K s)·θ₀ + 2βω_n K·ω₀ − K ω_n²·α] / P,     δ̇ = ω₀ − s(θ₀ − δ)
+///   δ = [(MD − 2βω_n K s)·θ₀ + 2βω_n K·ω₀ − K ω_n²·α] / P
+///   φ = K·(D·θ₀ − 2βω_n·ω₀ + ω_n²·α) / P,                  δ̇ = ω₀ − sφ
 /// ```
 ///
 /// (θ₀ and ω₀ consistent, ω₀ = sθ₀: δ/θ₀ = MD/P.) The pendulum of the tilt about north lies
@@ -60,15 +63,13 @@ pub(crate) fn pendulum_controlled(input: Input, s: C, _lat_rad: f64) -> Top {
     let g = STANDARD_GRAVITY_M_S2;
     // α per axis: about north −a_east/g, about east +a_north/g.
     let alpha = [-a[1] / g, a[0] / g];
-    let mut top = Top {
-        att: th0,
-        rate: w0,
-    };
+    let mut top = Top { att: th0, rate: w0 };
     for ax in 0..2 {
-        let delta = ((m * d - s * (bw * k)) * th0[ax] + w0[ax] * (bw * k) - alpha[ax] * (k * wn * wn))
+        let drive = (d * th0[ax] - w0[ax] * bw + alpha[ax] * (wn * wn)) * k / den; // φ
+        top.att[ax] = ((m * d - s * (bw * k)) * th0[ax] + w0[ax] * (bw * k)
+            - alpha[ax] * (k * wn * wn))
             / den;
-        top.att[ax] = delta;
-        top.rate[ax] = w0[ax] - s * (th0[ax] - delta);
+        top.rate[ax] = w0[ax] - s * drive;
     }
     top
 }
@@ -129,7 +130,8 @@ fn dotc(c: &[C; 3], v: &[C; 3]) -> C {
 ///   J x = (x_y, −x_x, 0),
 /// ```
 ///
-/// a 2×2 system per input column; then `δ̇_a = ω₀a − s(θ₀a − δ_a)`. The azimuth and its rate
+/// a 2×2 system per input column, and the same matrix on
+/// `c_Δ·(θ₀x, θ₀y, ψ₀) + c_W·ω₀ + c_F·(a + g·J θ₀)` gives φ; then `δ̇_a = ω₀a − sφ_a`. The azimuth and its rate
 /// follow the ground. Channels: each axis's accelerometer reads the horizontal acceleration
 /// across its leveling axis (west: `−a_east`, north: `+a_north`); the gyros' g-sensitivity
 /// reads the acceleration along their input and spin axes (north gyro: north and east; east
@@ -191,7 +193,8 @@ pub(crate) fn nortronics_blend(input: Input, s: C, lat_rad: f64) -> Top {
     // The rate the gyros see of the ground's rate column beyond the consistent tilt's.
     let w_excess = [w0[0] - s * th0[0], w0[1] - s * th0[1], w0[2]];
     let mut m = [[ZERO; 2]; 2];
-    let mut rhs = [ZERO; 2];
+    let (mut rhs_delta, mut rhs_phi) = ([ZERO; 2], [ZERO; 2]);
+    let force_th0 = jv(th0).map(|x| x * g);
     for ax in 0..2 {
         for b in 0..2 {
             let mut e = [ZERO; 3];
@@ -201,20 +204,192 @@ pub(crate) fn nortronics_blend(input: Input, s: C, lat_rad: f64) -> Top {
                 m[ax][b] += ONE;
             }
         }
-        rhs[ax] = th0[ax] - c_d[ax][2] * th0[2] - dotc(&c_w[ax], &w_excess) - dotc(&c_f[ax], &a);
+        rhs_delta[ax] =
+            th0[ax] - c_d[ax][2] * th0[2] - dotc(&c_w[ax], &w_excess) - dotc(&c_f[ax], &a);
+        rhs_phi[ax] = dotc(&c_d[ax], &th0)
+            + dotc(&c_w[ax], &w0)
+            + dotc(&c_f[ax], &[a[0] + force_th0[0], a[1] + force_th0[1], a[2]]);
     }
     let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-    let delta = [
-        (rhs[0] * m[1][1] - m[0][1] * rhs[1]) / det,
-        (m[0][0] * rhs[1] - m[1][0] * rhs[0]) / det,
-    ];
-    let mut top = Top {
-        att: th0,
-        rate: w0,
+    let solve = |r: [C; 2]| {
+        [
+            (r[0] * m[1][1] - m[0][1] * r[1]) / det,
+            (m[0][0] * r[1] - m[1][0] * r[0]) / det,
+        ]
     };
+    let (delta, phi) = (solve(rhs_delta), solve(rhs_phi));
+    let mut top = Top { att: th0, rate: w0 };
     for ax in 0..2 {
         top.att[ax] = delta[ax];
-        top.rate[ax] = w0[ax] - s * (th0[ax] - delta[ax]);
+        top.rate[ax] = w0[ax] - s * phi[ax];
     }
     top
+}
+
+/// One design of this file for [`transfers_hold_at_the_scale_of_each_column`]: its name, its
+/// closed form and the relative tolerance of its acceleration columns.
+struct Pinned {
+    name: &'static str,
+    form: fn(Input, C, f64) -> Top,
+    accel_rel: f64,
+}
+
+/// `pins::every_design_transfer_matches_its_closed_form` for this file's designs without its
+/// absolute floors on every entry (1e-10 per unit on δ, 1e-15 on the indicated error): the
+/// δ floor is above `nortronics-blend`'s δ per unit acceleration from ~3 Hz up (1.1e-10
+/// m⁻¹s² at 10 Hz) and above its δ/θ₀ at 1e-5 Hz (6e-11), the indicated-error floor near its
+/// indicated error per unit tilt there (4e-15), so there the main test checks little or
+/// nothing. Here each transfer is held to 1e-9 of the scale padsim's computation works at,
+/// plus only the absolute round-off the floors are for:
+///
+/// - δ: the column's largest |δ| over both axes (one solve gives both, so a cross-axis term is
+///   as exact as the larger response, not as its own size); for a tilt's channel
+///   `H_value + s·H_rate`, also the larger of the two terms (the sum's rounding). Allowance:
+///   the ~1e-12 per unit *rate* that padsim's solve leaks into δ through the instrument's gyro
+///   states at the lowest frequencies — 1e-10 on a rate column, `|s|`·1e-10 on a tilt's
+///   channel (where the rate column enters times `s`), none on value and acceleration columns.
+/// - Indicated error: its own size; for a tilt's channel also the two terms'. Allowance: the
+///   mount's `cos 90°` = 6.1e-17 that leaks the platform's north rate into the east input
+///   axis, through the gyro's rate response (|H| ≤ 1.2 up to 10 Hz): 2e-16 × the north rate.
+/// - A column no sensor of the design feels (zero on both axes: the vertical acceleration,
+///   `pendulum-controlled`'s azimuth): the main test's floors.
+///
+/// `nortronics-blend`'s acceleration columns are held to 2.5e-9: at 42.4° the numerical
+/// linearisation (central differences, step ∛ε) of the north control gyro, whose input axis
+/// carries the nominal Earth rate ω_E cos λ = 5.4e-5 rad/s, adds the step's drift through the
+/// g-sensitivity, 0.1 deg/hr/g × 6e-6 m/s² ≈ 3e-13 rad/s, to that rate and loses 4e-21 of it
+/// to rounding: the coefficient comes out 1.96e-9 low (the same arithmetic in double precision
+/// gives −1.9565e-9), and above ~1 Hz that path carries most of δx per horizontal
+/// acceleration. At 90° the nominal rate is zero and the coefficient exact.
+#[test]
+fn transfers_hold_at_the_scale_of_each_column() {
+    use super::pins::{FREQS_HZ, gyro_indicated};
+    use padsim_dynamics::frequency_response;
+    use padsim_platforms::Design;
+    use padsim_testbench::{RunSpec, Signal, linear_view};
+    let designs = [
+        Pinned {
+            name: "pendulum-controlled",
+            form: pendulum_controlled,
+            accel_rel: 1e-9,
+        },
+        Pinned {
+            name: "nortronics-blend",
+            form: nortronics_blend,
+            accel_rel: 2.5e-9,
+        },
+    ];
+    let delta_scale = |t: &Top| t.att[0].norm().max(t.att[1].norm());
+    // The mount's leak of the north rate into the indicated error.
+    let leak = |north_rate: f64| 2e-16 * north_rate;
+    let (delta_floor, indicated_floor) = (1e-10, 1e-15);
+    for Pinned {
+        name,
+        form,
+        accel_rel,
+    } in designs
+    {
+        for lat_deg in [90.0, 42.4] {
+            let mut spec = RunSpec {
+                platform: Design::named(name).unwrap(),
+                ..Default::default()
+            };
+            spec.site.latitude_deg = lat_deg;
+            let lat = f64::to_radians(lat_deg);
+            let view = linear_view(&spec, &spec.site().unwrap()).unwrap();
+            let row = |sig: Signal| view.signals.iter().find(|(s, _)| *s == sig).unwrap().1;
+            // Worst |padsim − closed|/scale of δ and of the indicated error; largest share of
+            // its tolerance any entry uses.
+            let (mut worst, mut used): ([f64; 2], f64) = ([0.0; 2], 0.0);
+            let mut check = |sig: Signal,
+                             got: C,
+                             want: C,
+                             (rel, scale, allowance): (f64, f64, f64),
+                             what: &str| {
+                let diff = (got - want).norm();
+                let is_delta = sig != Signal::IndicatedError;
+                let tol = if scale > 0.0 {
+                    worst[usize::from(!is_delta)] = worst[usize::from(!is_delta)].max(diff / scale);
+                    rel * scale + allowance
+                } else if is_delta {
+                    delta_floor
+                } else {
+                    indicated_floor
+                };
+                used = used.max(diff / tol);
+                assert!(
+                    diff <= tol,
+                    "{name}, {lat_deg}°, {what}, {sig:?}: padsim {got} vs closed {want} \
+                     (tolerance {tol:.3e})"
+                );
+            };
+            for &f in &FREQS_HZ {
+                let s = C::new(0.0, 2.0 * PI * f);
+                for ch in 0..6 {
+                    let src = &view.sources[ch].name;
+                    let deltas = [(0, Signal::DeltaX), (1, Signal::DeltaY)];
+                    let ind = Signal::IndicatedError;
+                    if ch < 3 {
+                        let top = form(Input::Accel(ch), s, lat);
+                        let what = format!("{f} Hz, {src}");
+                        let got = |sig| view.transfer(sig, ch, f).unwrap();
+                        for (k, sig) in deltas {
+                            let tol = (accel_rel, delta_scale(&top), 0.0);
+                            check(sig, got(sig), top.att[k], tol, &what);
+                        }
+                        let want = gyro_indicated(&top, lat, s);
+                        let tol = (accel_rel, want.norm(), leak(top.rate[0].norm()));
+                        check(ind, got(ind), want, tol, &what);
+                        continue;
+                    }
+                    let (value, rate) = (
+                        form(Input::Angle(ch - 3), s, lat),
+                        form(Input::AngleRate(ch - 3), s, lat),
+                    );
+                    let combined = value.plus_scaled(s, rate);
+                    let what = format!("{f} Hz, {src}");
+                    let got = |sig| view.transfer(sig, ch, f).unwrap();
+                    let terms = (0..2)
+                        .map(|k| value.att[k].norm() + (s * rate.att[k]).norm())
+                        .fold(delta_scale(&combined), f64::max);
+                    for (k, sig) in deltas {
+                        let tol = (1e-9, terms, s.norm() * 1e-10);
+                        check(sig, got(sig), combined.att[k], tol, &what);
+                    }
+                    let (iv, ir) = (
+                        gyro_indicated(&value, lat, s),
+                        gyro_indicated(&rate, lat, s),
+                    );
+                    let want = gyro_indicated(&combined, lat, s);
+                    let north = value.rate[0].norm() + (s * rate.rate[0]).norm();
+                    let tol = (
+                        1e-9,
+                        want.norm().max(iv.norm() + (s * ir).norm()),
+                        leak(north),
+                    );
+                    check(ind, got(ind), want, tol, &what);
+                    let cols = view.columns[ch];
+                    for (col, top, allowance) in [
+                        (cols.value, value, 0.0),
+                        (cols.rate.unwrap(), rate, delta_floor),
+                    ] {
+                        let what = format!("{f} Hz, {src} column {col}");
+                        let got = |sig| frequency_response(&view.model, col, row(sig), f).unwrap();
+                        for (k, sig) in deltas {
+                            let tol = (1e-9, delta_scale(&top), allowance);
+                            check(sig, got(sig), top.att[k], tol, &what);
+                        }
+                        let want = gyro_indicated(&top, lat, s);
+                        let tol = (1e-9, want.norm(), leak(top.rate[0].norm()));
+                        check(ind, got(ind), want, tol, &what);
+                    }
+                }
+            }
+            println!(
+                "{name} at {lat_deg}°: worst |padsim − closed| over its scale {:.2e} (δ), {:.2e} \
+                 (indicated error); largest share of a tolerance used {used:.3}",
+                worst[0], worst[1]
+            );
+        }
+    }
 }
