@@ -183,8 +183,9 @@ pub(crate) const FREQS_HZ: [f64; 7] = [1e-5, 1e-3, 0.0118, 0.1, 1.0, 3.0, 10.0];
 /// ≥ 1e-4, the indicated error's ≥ 1e-12, the azimuth's reach through the output axis at
 /// 1e-5 Hz). Not below every entry: δ per unit acceleration (m/s²) falls under the δ floor at
 /// high frequency (`mit-level-vial` 5.7e-10 at 10 Hz, `nortronics-blend` 1.1e-10), and
-/// `nortronics-blend`'s δ/θ₀ is 6e-11 at 1e-5 Hz; `pins_a::transfers_hold_at_the_scale_of_each_column`
-/// pins `pendulum-controlled` and `nortronics-blend` without these floors.
+/// `nortronics-blend`'s δ/θ₀ is 6e-11 at 1e-5 Hz;
+/// `pins_a::transfers_hold_at_the_scale_of_each_column` pins `pendulum-controlled` and
+/// `nortronics-blend` without these floors.
 fn close(got: C, want: C, floor: f64) -> bool {
     (got - want).norm() <= 1e-9 * want.norm() + floor
 }

@@ -131,8 +131,8 @@ fn dotc(c: &[C; 3], v: &[C; 3]) -> C {
 /// ```
 ///
 /// a 2×2 system per input column, and the same matrix on
-/// `c_Δ·(θ₀x, θ₀y, ψ₀) + c_W·ω₀ + c_F·(a + g·J θ₀)` gives φ; then `δ̇_a = ω₀a − sφ_a`. The azimuth and its rate
-/// follow the ground. Channels: each axis's accelerometer reads the horizontal acceleration
+/// `c_Δ·(θ₀x, θ₀y, ψ₀) + c_W·ω₀ + c_F·(a + g·J θ₀)` gives φ; then `δ̇_a = ω₀a − sφ_a`. The
+/// azimuth and its rate follow the ground. Channels: each axis's accelerometer reads the horizontal acceleration
 /// across its leveling axis (west: `−a_east`, north: `+a_north`); the gyros' g-sensitivity
 /// reads the acceleration along their input and spin axes (north gyro: north and east; east
 /// gyro: east and south) — so each horizontal acceleration moves both axes; the vertical
