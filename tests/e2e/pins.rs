@@ -55,7 +55,7 @@ impl Top {
             rate: [ZERO; 3],
         }
     }
-    fn plus_scaled(self, k: C, o: Top) -> Top {
+    pub(crate) fn plus_scaled(self, k: C, o: Top) -> Top {
         let mut t = self;
         for i in 0..3 {
             t.att[i] += k * o.att[i];
@@ -70,14 +70,47 @@ impl Top {
 /// there).
 type ClosedForm = fn(Input, C, f64) -> Top;
 
-/// The closed form of each design. A new design adds one function here.
-fn closed_form(design: &str) -> Option<ClosedForm> {
+/// A design's closed form with what the comparison allows of padsim's own rounding
+/// ([`every_design_transfer_holds_at_the_scale_of_each_column`]).
+#[derive(Clone, Copy)]
+pub(crate) struct Form {
+    /// The top stage's motion per unit of each input column.
+    pub(crate) top: ClosedForm,
+    /// Relative tolerance of the acceleration columns: 1e-9, or 2.5e-9 for a design held by
+    /// numerically linearised control gyros.
+    pub(crate) accel_rel: f64,
+    /// An absolute allowance on δ (rad per unit of the input) for rounding inside padsim's
+    /// linearisation at a scale the closed form does not show; zero for most designs.
+    pub(crate) delta_round_off: fn(Input, C) -> f64,
+}
+
+fn no_round_off(_: Input, _: C) -> f64 {
+    0.0
+}
+
+/// The closed form of each design. A new design adds one row here.
+fn closed_form(design: &str) -> Option<Form> {
+    let form = |top, accel_rel| Form {
+        top,
+        accel_rel,
+        delta_round_off: no_round_off,
+    };
     match design {
-        "bare-floor" => Some(bare_floor),
-        "mit-level-vial" => Some(mit_level_vial),
-        "passive-inertia" => Some(super::pins_b::passive_inertia),
-        "gyro-accel-servo" => Some(super::pins_b::gyro_accel_servo),
-        "active-over-passive" => Some(super::pins_b::active_over_passive),
+        "bare-floor" => Some(form(bare_floor, 1e-9)),
+        "mit-level-vial" => Some(form(mit_level_vial, 1e-9)),
+        "passive-inertia" => Some(form(super::pins_b::passive_inertia, 1e-9)),
+        "gyro-accel-servo" => Some(form(super::pins_b::gyro_accel_servo, 2.5e-9)),
+        "active-over-passive" => Some(Form {
+            top: super::pins_b::active_over_passive,
+            accel_rel: 2.5e-9,
+            // 1e-16 per m/s of the passive stage's relative velocity (the elimination's
+            // 2.3e-17 rad per m/s, with margin for the other axis and the rate column).
+            delta_round_off: |input, s| {
+                1e-16 * super::pins_b::active_over_passive_relative_velocity(input, s)
+            },
+        }),
+        "nortronics-blend" => Some(form(super::pins_a::nortronics_blend, 2.5e-9)),
+        "pendulum-controlled" => Some(form(super::pins_a::pendulum_controlled, 1e-9)),
         _ => None,
     }
 }
@@ -180,9 +213,14 @@ pub(crate) const FREQS_HZ: [f64; 7] = [1e-5, 1e-3, 0.0118, 0.1, 1.0, 3.0, 10.0];
 /// gyro's indicated error per unit acceleration, δ per unit ground rate): 1e-10 per unit for δ —
 /// the solve runs through the gyro's states, which reach ~1e7 per unit rate at 1e-5 Hz, and its
 /// round-off leaks ~1e-12 into δ — and 1e-15 (rad/s per unit) for the indicated error — the
-/// mount's `cos 90°` = 6e-17 leaks a north rate into the east input axis — far below every
-/// non-zero entry compared (δ's are ≥ 1e-4, the indicated error's ≥ 1e-12, the azimuth's reach
-/// through the output axis at 1e-5 Hz).
+/// mount's `cos 90°` = 6e-17 leaks a north rate into the east input axis — far below the
+/// non-zero entries per unit angle or rate of `bare-floor` and `mit-level-vial` (δ's are
+/// ≥ 1e-4, the indicated error's ≥ 1e-12, the azimuth's reach through the output axis at
+/// 1e-5 Hz). Not below every entry: δ per unit acceleration (m/s²) falls under the δ floor at
+/// high frequency (`mit-level-vial` 5.7e-10 at 10 Hz, `nortronics-blend` 1.1e-10), and
+/// `nortronics-blend`'s δ/θ₀ is 6e-11 at 1e-5 Hz;
+/// [`every_design_transfer_holds_at_the_scale_of_each_column`] pins every design without these
+/// floors.
 pub(crate) fn close(got: C, want: C, floor: f64) -> bool {
     (got - want).norm() <= 1e-9 * want.norm() + floor
 }
@@ -192,7 +230,7 @@ fn every_design_transfer_matches_its_closed_form() {
     let mut covered = Vec::new();
     let mut missing = Vec::new();
     for &name in Design::NAMES {
-        let Some(form) = closed_form(name) else {
+        let Some(Form { top: form, .. }) = closed_form(name) else {
             missing.push(name);
             continue;
         };
@@ -272,25 +310,188 @@ fn every_design_transfer_matches_its_closed_form() {
         }
     }
     println!("closed forms cover: {}", covered.join(", "));
-    // Designs whose full bus-to-indicated-error closed form is not written here yet: their δ/θ₀
-    // and δ/(a/g) closed forms live in their own files (`delta_over_theta`,
-    // `delta_over_accel_g`, pinned against the linearised diagram by their unit tests). A new
-    // design must be in one list or the other.
-    const DELTA_ONLY: [&str; 2] = ["nortronics-blend", "pendulum-controlled"];
-    let unpinned: Vec<&str> = missing
-        .iter()
-        .map(|m| m.as_ref())
-        .filter(|m: &&str| !DELTA_ONLY.contains(m))
-        .collect();
-    println!(
-        "δ-only closed forms (in their design files): {}",
-        DELTA_ONLY.join(", ")
-    );
     assert!(
-        unpinned.is_empty(),
+        missing.is_empty(),
         "design(s) without a closed form: {} (add one function to `closed_form`)",
-        unpinned.join(", ")
+        missing.join(", ")
     );
+}
+
+/// [`every_design_transfer_matches_its_closed_form`] for every design without its absolute
+/// floors on every entry (1e-10 per unit on δ, 1e-15 on the indicated error): the
+/// δ floor is above `nortronics-blend`'s δ per unit acceleration from ~3 Hz up (1.1e-10
+/// m⁻¹s² at 10 Hz) and above its δ/θ₀ at 1e-5 Hz (6e-11), the indicated-error floor near its
+/// indicated error per unit tilt there (4e-15), so there the main test checks little or
+/// nothing. Here each transfer is held to 1e-9 of the scale padsim's computation works at,
+/// plus only the absolute round-off the floors are for:
+///
+/// - δ: the column's largest |δ| over both axes (one solve gives both, so a cross-axis term is
+///   as exact as the larger response, not as its own size); for a tilt's channel
+///   `H_value + s·H_rate`, also the larger of the two terms (the sum's rounding). Allowance:
+///   the ~1e-12 per unit *rate* that padsim's solve leaks into δ through the instrument's gyro
+///   states at the lowest frequencies — 1e-10 on a rate column, `|s|`·1e-10 on a tilt's
+///   channel (where the rate column enters times `s`), none on value and acceleration columns.
+/// - Indicated error: its own size; for a tilt's channel also the two terms'. Allowance: the
+///   mount's `cos 90°` = 6.1e-17 that leaks the platform's rates and the Earth-rate terms
+///   `(e × Ω)·θ` of its attitude into the east input axis, through the gyro's rate response
+///   (|H| ≤ 1.2 up to 10 Hz): 2e-16 × (the rates + ω_E × the attitudes); and δ's own
+///   allowance ([`Form::delta_round_off`]) through that response.
+/// - A column no sensor of the design feels (zero on both axes: the vertical acceleration,
+///   `pendulum-controlled`'s azimuth): the main test's floors.
+///
+/// The designs with control gyros have their acceleration columns held to 2.5e-9
+/// ([`Form::accel_rel`]): at 42.4° the numerical linearisation (central differences, step ∛ε) of the
+/// north control gyro, whose input axis
+/// carries the nominal Earth rate ω_E cos λ = 5.4e-5 rad/s, adds the step's drift through the
+/// g-sensitivity, 0.1 deg/hr/g × 6e-6 m/s² ≈ 3e-13 rad/s, to that rate and loses 4e-21 of it
+/// to rounding: the coefficient comes out 1.96e-9 low (the same arithmetic in double precision
+/// gives −1.9565e-9), and above ~1 Hz that path carries most of δx per horizontal
+/// acceleration. At 90° the nominal rate is zero and the coefficient exact.
+#[test]
+fn every_design_transfer_holds_at_the_scale_of_each_column() {
+    let delta_scale = |t: &Top| t.att[0].norm().max(t.att[1].norm());
+    // The mount's leak into the indicated error: of the platform's rates, and of the Earth-rate
+    // terms of its attitude.
+    let leak = |t: &Top| {
+        2e-16
+            * (0..3)
+                .map(|k| t.rate[k].norm() + EARTH_RATE_RAD_S * t.att[k].norm())
+                .sum::<f64>()
+    };
+    let (delta_floor, indicated_floor) = (1e-10, 1e-15);
+    for &name in Design::NAMES {
+        let Form {
+            top: form,
+            accel_rel,
+            delta_round_off,
+        } = closed_form(name).expect("every design has a closed form");
+        for lat_deg in [90.0, 42.4] {
+            let mut spec = RunSpec {
+                platform: Design::named(name).unwrap(),
+                ..Default::default()
+            };
+            spec.site.latitude_deg = lat_deg;
+            let lat = f64::to_radians(lat_deg);
+            let view = linear_view(&spec, &spec.site().unwrap()).unwrap();
+            let row = |sig: Signal| view.signals.iter().find(|(s, _)| *s == sig).unwrap().1;
+            // Worst |padsim − closed|/scale of δ and of the indicated error over the entries
+            // whose tolerance is mostly relative (not an allowance); largest share of its
+            // tolerance any entry uses.
+            let (mut worst, mut used): ([f64; 2], f64) = ([0.0; 2], 0.0);
+            let mut check = |sig: Signal,
+                             got: C,
+                             want: C,
+                             (rel, scale, allowance): (f64, f64, f64),
+                             what: &str| {
+                let diff = (got - want).norm();
+                let is_delta = sig != Signal::IndicatedError;
+                let tol = if scale > 0.0 {
+                    if allowance < rel * scale {
+                        let w = &mut worst[usize::from(!is_delta)];
+                        *w = w.max(diff / scale);
+                    }
+                    rel * scale + allowance
+                } else if is_delta {
+                    delta_floor
+                } else {
+                    indicated_floor
+                };
+                used = used.max(diff / tol);
+                assert!(
+                    diff <= tol,
+                    "{name}, {lat_deg}°, {what}, {sig:?}: padsim {got} vs closed {want} \
+                     (tolerance {tol:.3e})"
+                );
+            };
+            for &f in &FREQS_HZ {
+                let s = C::new(0.0, 2.0 * PI * f);
+                // δ's rounding reaches the reading through the gyro's rate response
+                // (|H| ≤ 1.2): as a rate |s|·δ and through the Earth's rate.
+                let through = 1.2 * (s.norm() + EARTH_RATE_RAD_S);
+                for ch in 0..6 {
+                    let src = &view.sources[ch].name;
+                    let deltas = [(0, Signal::DeltaX), (1, Signal::DeltaY)];
+                    let ind = Signal::IndicatedError;
+                    if ch < 3 {
+                        let top = form(Input::Accel(ch), s, lat);
+                        let what = format!("{f} Hz, {src}");
+                        let got = |sig| view.transfer(sig, ch, f).unwrap();
+                        for (k, sig) in deltas {
+                            let tol = (
+                                accel_rel,
+                                delta_scale(&top),
+                                delta_round_off(Input::Accel(ch), s),
+                            );
+                            check(sig, got(sig), top.att[k], tol, &what);
+                        }
+                        let want = gyro_indicated(&top, lat, s);
+                        let round_off = through * delta_round_off(Input::Accel(ch), s);
+                        let tol = (accel_rel, want.norm(), leak(&top) + round_off);
+                        check(ind, got(ind), want, tol, &what);
+                        continue;
+                    }
+                    let (value, rate) = (
+                        form(Input::Angle(ch - 3), s, lat),
+                        form(Input::AngleRate(ch - 3), s, lat),
+                    );
+                    let combined = value.plus_scaled(s, rate);
+                    let what = format!("{f} Hz, {src}");
+                    let got = |sig| view.transfer(sig, ch, f).unwrap();
+                    let terms = (0..2)
+                        .map(|k| value.att[k].norm() + (s * rate.att[k]).norm())
+                        .fold(delta_scale(&combined), f64::max);
+                    let round_off = delta_round_off(Input::Angle(ch - 3), s)
+                        + s.norm() * delta_round_off(Input::AngleRate(ch - 3), s);
+                    for (k, sig) in deltas {
+                        let tol = (1e-9, terms, s.norm() * 1e-10 + round_off);
+                        check(sig, got(sig), combined.att[k], tol, &what);
+                    }
+                    let (iv, ir) = (
+                        gyro_indicated(&value, lat, s),
+                        gyro_indicated(&rate, lat, s),
+                    );
+                    let want = gyro_indicated(&combined, lat, s);
+                    let tol = (
+                        1e-9,
+                        want.norm().max(iv.norm() + (s * ir).norm()),
+                        leak(&value) + s.norm() * leak(&rate) + through * round_off,
+                    );
+                    check(ind, got(ind), want, tol, &what);
+                    let cols = view.columns[ch];
+                    for (col, top, allowance, rate_floor) in [
+                        (
+                            cols.value,
+                            value,
+                            delta_round_off(Input::Angle(ch - 3), s),
+                            0.0,
+                        ),
+                        (
+                            cols.rate.unwrap(),
+                            rate,
+                            delta_floor + delta_round_off(Input::AngleRate(ch - 3), s),
+                            delta_floor,
+                        ),
+                    ] {
+                        let what = format!("{f} Hz, {src} column {col}");
+                        let got = |sig| frequency_response(&view.model, col, row(sig), f).unwrap();
+                        for (k, sig) in deltas {
+                            let tol = (1e-9, delta_scale(&top), allowance);
+                            check(sig, got(sig), top.att[k], tol, &what);
+                        }
+                        let want = gyro_indicated(&top, lat, s);
+                        let round_off = through * (allowance - rate_floor);
+                        let tol = (1e-9, want.norm(), leak(&top) + round_off);
+                        check(ind, got(ind), want, tol, &what);
+                    }
+                }
+            }
+            println!(
+                "{name} at {lat_deg}°: worst |padsim − closed| over its scale {:.2e} (δ), {:.2e} \
+                 (indicated error); largest share of a tolerance used {used:.3}",
+                worst[0], worst[1]
+            );
+        }
+    }
 }
 
 // ---------------------------------------------------------------------------------------------

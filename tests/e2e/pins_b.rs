@@ -33,6 +33,9 @@ struct Body {
     att: [C; 3],
     rate: [C; 3],
     accel: [C; 3],
+    /// Of a passive stage's platform: the relative velocity `ė` of its CM per leveling axis
+    /// (m/s; zero for the ground and an active stage).
+    rel_vel: [C; 2],
 }
 
 impl Body {
@@ -42,6 +45,7 @@ impl Body {
             att: [ZERO; 3],
             rate: [ZERO; 3],
             accel: [ZERO; 3],
+            rel_vel: [ZERO; 2],
         };
         match input {
             Input::Accel(k) => b.accel[k] = ONE,
@@ -92,6 +96,7 @@ fn passive_stage(p: &PassiveInertiaParams, base: &Body, s: C) -> Body {
         att: [ZERO, ZERO, base.att[2]],
         rate: [ZERO, ZERO, base.rate[2]],
         accel: [ZERO; 3],
+        rel_vel: [ZERO; 2],
     };
     // (axis index, acceleration component along the axis's u, its sign: a_u = sign·a[comp]).
     for (i, axis, comp, sign) in [(0, &p.axis_x, 1, 1.0), (1, &p.axis_y, 0, -1.0)] {
@@ -127,6 +132,7 @@ fn passive_stage(p: &PassiveInertiaParams, base: &Body, s: C) -> Body {
         out.att[i] = psi;
         out.rate[i] = s * psi;
         out.accel[comp] = u_dd * sign;
+        out.rel_vel[i] = s * e;
     }
     let (kz, cz) = stiffness_damping(p.vertical.natural_freq_hz, p.vertical.damping_ratio);
     out.accel[2] = base.accel[2] * (s * cz + kz) / (s * s + s * cz + kz);
@@ -241,6 +247,7 @@ fn gyro_accel_servo_stage(p: &GyroAccelServoParams, base: &Body, s: C, lat_rad: 
             base.rate[2],
         ],
         accel: base.accel,
+        rel_vel: [ZERO; 2],
     }
 }
 
@@ -272,6 +279,16 @@ fn servo_with(p: &GyroAccelServoParams, input: Input, s: C, lat_rad: f64) -> Top
 /// are the passive platform's.
 pub(crate) fn active_over_passive(input: Input, s: C, lat_rad: f64) -> Top {
     stacked_with(&ActiveOverPassiveParams::default(), input, s, lat_rad)
+}
+
+/// `active-over-passive` (defaults): the largest relative velocity `|ė|` of its passive stage's
+/// CM (m/s per unit of `input`), the scale of the round-off padsim's linearisation leaves in δ
+/// when it eliminates the servo stage's connection to the passive platform (a coupling of
+/// 2.3e-17 rad per m/s of `ė`, that should be 0).
+pub(crate) fn active_over_passive_relative_velocity(input: Input, s: C) -> f64 {
+    let p = ActiveOverPassiveParams::default();
+    let passive = passive_stage(&p.passive, &Body::ground(input), s);
+    passive.rel_vel[0].norm().max(passive.rel_vel[1].norm())
 }
 
 fn stacked_with(p: &ActiveOverPassiveParams, input: Input, s: C, lat_rad: f64) -> Top {
