@@ -1,8 +1,11 @@
 //! Every registered design on the reference site (eq. 71 on the three accelerations, Figure 22
 //! on the tilts and azimuth), with every noise source on — the design's own sensors' (as
 //! disturbances) and the instrument's: each metric's simulated value equals its
-//! frequency-domain prediction within the run's statistical error, for the gyro drift test at
-//! τ = 10 s and 30 min and the accelerometer block average at T = 5 s and 50 s.
+//! frequency-domain prediction within the run's statistical error, for every procedure: the
+//! gyro drift test at τ = 10 s and 30 min, the Allan deviation at τ = 1 s and 100 s and the
+//! platform error δ per axis (one gyro run), the accelerometer block average at T = 5 s and
+//! 50 s (one accelerometer run), and the threshold test (eqs. 45–49: the input's rms and the
+//! mean reading of an accelerometer with a 1-µg dead zone under a 1-µg test input).
 //!
 //! The bound on `|z| = |simulated − predicted| / std_error` is the two-sided Gaussian quantile
 //! at a family-wise level of 1 % over all the metrics compared (Bonferroni), computed here from
@@ -39,11 +42,25 @@ fn noisy_accelerometer() -> Instrument {
     .unwrap()
 }
 
-fn spec(design: &str, instrument: Instrument, procedure: &str, step_s: f64) -> RunSpec {
+/// [`noisy_accelerometer`] with a 1-µg dead zone under a 1-µg test input (the threshold test;
+/// the instrument is then nonlinear, its input still linear in the ground and noise).
+fn threshold_accelerometer() -> Instrument {
+    let Instrument::Accelerometer(mut a) = noisy_accelerometer() else {
+        unreachable!()
+    };
+    a.sensor.threshold_ug = 1.0;
+    a.applied_input_ug = 1.0;
+    Instrument::Accelerometer(a)
+}
+
+fn spec(design: &str, instrument: Instrument, procedures: &[&str], step_s: f64) -> RunSpec {
     let mut spec = RunSpec {
         platform: Design::named(design).unwrap(),
         instrument,
-        procedure: vec![toml::from_str::<Procedure>(procedure).unwrap()],
+        procedure: procedures
+            .iter()
+            .map(|p| toml::from_str::<Procedure>(p).unwrap())
+            .collect(),
         ..Default::default()
     };
     spec.run.step_s = step_s;
@@ -52,6 +69,15 @@ fn spec(design: &str, instrument: Instrument, procedure: &str, step_s: f64) -> R
     spec.run.warmup_s = required_warmup_s(&spec).unwrap();
     spec.run.duration_s = spec.min_duration_s() * 1.5;
     spec
+}
+
+/// The threshold test's run: its procedure asks for no record length of its own (a mean
+/// over whatever is measured), so 1800 s are measured after the design's warm-up, as the
+/// threshold test of `threshold.rs`.
+fn threshold_spec(design: &str, procedures: &[&str]) -> RunSpec {
+    let mut s = spec(design, threshold_accelerometer(), procedures, 0.004);
+    s.run.duration_s = s.run.warmup_s + 1800.0;
+    s
 }
 
 /// `P(|N(0,1)| > z)`, from `erfc` (Numerical Recipes' Chebyshev fit, relative error < 1.2e-7).
@@ -91,18 +117,24 @@ fn the_tail_function_is_right() {
 
 #[test]
 fn every_design_with_every_noise_on_agrees_with_its_prediction() {
-    let gyro = "name = \"gyro-drift-filter\"\nparams = { time_constants_s = [10.0, 1800.0] }\n";
-    let accel = "name = \"block-average\"\nparams = { averaging_times_s = [5.0, 50.0] }\n";
+    let gyro = [
+        "name = \"gyro-drift-filter\"\nparams = { time_constants_s = [10.0, 1800.0] }\n",
+        "name = \"allan-deviation\"\nparams = { taus_s = [1.0, 100.0] }\n",
+        "name = \"platform-error\"\n",
+    ];
+    let accel = ["name = \"block-average\"\nparams = { averaging_times_s = [5.0, 50.0] }\n"];
+    let threshold = ["name = \"accel-threshold\"\n"];
     let mut rows = Vec::new();
     for &design in Design::NAMES {
-        for s in [
-            spec(design, noisy_gyro(), gyro, 0.01),
-            spec(design, noisy_accelerometer(), accel, 0.004),
+        for (s, linear) in [
+            (spec(design, noisy_gyro(), &gyro, 0.01), true),
+            (spec(design, noisy_accelerometer(), &accel, 0.004), true),
+            (threshold_spec(design, &threshold), false),
         ] {
             let report = run(&s).unwrap_or_else(|e| panic!("{design}: {e}"));
-            assert!(
-                report.metadata.linear,
-                "{design}: not linear, no prediction"
+            assert_eq!(
+                report.metadata.linear, linear,
+                "{design}: linear diagram expected {linear}"
             );
             for m in &report.metrics {
                 let z = m
@@ -123,7 +155,8 @@ fn every_design_with_every_noise_on_agrees_with_its_prediction() {
             );
         }
     }
-    assert_eq!(rows.len(), 4 * Design::NAMES.len());
+    // 2 drift, 2 Allan, 2 δ; 2 block averages; the threshold test's input rms and mean reading.
+    assert_eq!(rows.len(), 10 * Design::NAMES.len());
     let bound = two_sided_quantile(0.01 / rows.len() as f64);
     println!(
         "|z| bound over {} metrics at 1 % family-wise: {bound:.3}",

@@ -16,7 +16,7 @@ use padsim_dynamics::frequency_response;
 use padsim_platforms::frame::{EARTH_RATE_RAD_S, STANDARD_GRAVITY_M_S2};
 use padsim_platforms::{Design, MitLevelVialParams};
 use padsim_testbench::procedure::{
-    AllanParams, BlockAverageParams, DriftFilterParams, PlatformErrorParams,
+    AllanParams, BlockAverageParams, DriftFilterParams, PlatformErrorParams, ThresholdParams,
 };
 use padsim_testbench::{
     Procedure, RunSpec, Signal, ground_full_spectra, linear_view, paper, quiet_gyro, run,
@@ -599,29 +599,12 @@ fn chi2_quantile(k: f64, z: f64) -> f64 {
     k * (1.0 - a + z * a.sqrt()).powi(3)
 }
 
-#[test]
-fn std_error_matches_the_scatter_over_seeds() {
-    // The MIT platform, gyro east at 42.4° N: every procedure on 1200 s after a 300-s warm-up.
-    let mut spec = RunSpec {
-        platform: Design::named("mit-level-vial").unwrap(),
-        procedure: vec![
-            Procedure::GyroDriftFilter(DriftFilterParams {
-                time_constants_s: vec![10.0],
-            }),
-            Procedure::BlockAverage(BlockAverageParams {
-                averaging_times_s: vec![10.0],
-            }),
-            Procedure::AllanDeviation(AllanParams { taus_s: vec![10.0] }),
-            Procedure::PlatformError(PlatformErrorParams {}),
-        ],
-        ..Default::default()
-    };
-    spec.run.warmup_s = 300.0;
-    spec.run.duration_s = 1500.0;
+/// `spec` run with seeds 1 … [`SEEDS`], on up to four threads.
+fn reports_over_seeds(spec: &RunSpec) -> Vec<padsim_testbench::RunReport> {
     let workers = std::thread::available_parallelism()
         .map_or(2, |n| n.get())
         .min(4) as u64;
-    let reports: Vec<padsim_testbench::RunReport> = std::thread::scope(|sc| {
+    std::thread::scope(|sc| {
         let handles: Vec<_> = (0..workers)
             .map(|w| {
                 let spec = spec.clone();
@@ -641,18 +624,58 @@ fn std_error_matches_the_scatter_over_seeds() {
             .into_iter()
             .flat_map(|h| h.join().unwrap())
             .collect()
-    });
-    assert_eq!(reports.len() as u64, SEEDS);
+    })
+}
+
+#[test]
+fn std_error_matches_the_scatter_over_seeds() {
+    // The MIT platform, gyro east at 42.4° N: every gyro procedure on 1200 s after a 300-s
+    // warm-up; then an accelerometer along north with a 1-µg dead zone under a 1-µg test input
+    // (the threshold test), 1500 s after the same warm-up.
+    let mut spec = RunSpec {
+        platform: Design::named("mit-level-vial").unwrap(),
+        procedure: vec![
+            Procedure::GyroDriftFilter(DriftFilterParams {
+                time_constants_s: vec![10.0],
+            }),
+            Procedure::BlockAverage(BlockAverageParams {
+                averaging_times_s: vec![10.0],
+            }),
+            Procedure::AllanDeviation(AllanParams { taus_s: vec![10.0] }),
+            Procedure::PlatformError(PlatformErrorParams {}),
+        ],
+        ..Default::default()
+    };
+    spec.run.warmup_s = 300.0;
+    spec.run.duration_s = 1500.0;
+    let mut threshold = RunSpec {
+        procedure: vec![Procedure::AccelThreshold(ThresholdParams {})],
+        instrument: toml::from_str(
+            "name = \"accelerometer\"\n[params]\ninput_axis_azimuth_deg = 0.0\n\
+             input_axis_elevation_deg = 0.0\napplied_input_ug = 1.0\n[params.sensor]\n\
+             time_constant_s = 0.005\nthreshold_ug = 1.0\n",
+        )
+        .unwrap(),
+        ..spec.clone()
+    };
+    threshold.run.step_s = 0.004;
+    threshold.run.duration_s = 1800.0;
+    let gyro_reports = reports_over_seeds(&spec);
+    let threshold_reports = reports_over_seeds(&threshold);
+    assert_eq!(gyro_reports.len() as u64, SEEDS);
+    assert_eq!(threshold_reports.len() as u64, SEEDS);
     let n = SEEDS as f64;
     let k = n - 1.0;
     // Two-sided 99.8 %: z = ±3.09.
     let (lo, hi) = (chi2_quantile(k, -3.09), chi2_quantile(k, 3.09));
-    for metric in [
-        "gyro-drift-filter/tau_10s",
-        "block-average/T_10s",
-        "allan-deviation/tau_10s",
-        "platform-error/delta_x",
-        "platform-error/delta_y",
+    for (metric, reports) in [
+        ("gyro-drift-filter/tau_10s", &gyro_reports),
+        ("block-average/T_10s", &gyro_reports),
+        ("allan-deviation/tau_10s", &gyro_reports),
+        ("platform-error/delta_x", &gyro_reports),
+        ("platform-error/delta_y", &gyro_reports),
+        ("accel-threshold/mean_reading", &threshold_reports),
+        ("accel-threshold/input_rms", &threshold_reports),
     ] {
         let ms: Vec<_> = reports.iter().map(|r| r.metric(metric).unwrap()).collect();
         let mean = ms.iter().map(|m| m.simulated).sum::<f64>() / n;

@@ -137,12 +137,25 @@ impl Estimator for MeanReadingEstimator {
     }
     /// The dead-zone average [`predict_mean_reading`] for the variance of the input the run
     /// sees (its linear part: the input is taken before the instrument, so the diagram up to it
-    /// is linear even when the instrument has a threshold); the standard error is the run's own
-    /// (NaN).
+    /// is linear even when the instrument has a threshold).
+    ///
+    /// The standard error: the run's own batch estimate (the instrument's noise, the dead
+    /// zone's) together with what its batches cannot see — the input's content below their
+    /// rate, the mean of a record of `T` seconds moving as `∫ S_in sinc²(πfT) df` through the
+    /// dead zone's slope `∂E[F]/∂μ` ([`mean_reading_slope`]). A platform whose tilt wanders
+    /// slowly (a control gyro's bias instability) offsets a half-hour mean by more than the
+    /// batches' scatter shows: on `gyro-accel-servo` 0.93 µg against a batch estimate of
+    /// 0.08 µg. The two parts are added in quadrature; the input's content above the batches'
+    /// rate is in both, so the figure errs high by at most √2.
     fn predict(&self, spectra: &RunSpectra) -> Option<Estimate> {
         let input = spectra.seen(Signal::InstrumentInput)?;
         let var = input.integrate(|_| 1.0);
-        Some((predict_mean_reading(&self.model, var), f64::NAN))
+        let t = self.run.measured_s();
+        let mean_var = input.integrate(|f| crate::predict::sinc2(std::f64::consts::PI * f * t));
+        let slope = mean_reading_slope(&self.model, var);
+        let (_, batch_se) = self.simulated();
+        let se = (batch_se * batch_se + slope * slope * mean_var).sqrt();
+        Some((predict_mean_reading(&self.model, var), se))
     }
     fn needs_linear(&self) -> bool {
         false
@@ -159,6 +172,20 @@ pub fn predict_mean_reading(model: &ThresholdModel, input_variance: f64) -> f64 
     let sigma = (input_variance + model.noise_variance).max(0.0).sqrt();
     let mu = model.gravity_m_s2 + model.applied_m_s2 + model.bias_m_s2;
     dead_zone_mean(model.gain, model.threshold_m_s2, mu, sigma) - model.gravity_m_s2
+}
+
+/// `∂E[F(u)]/∂μ = c₁[Φ((μ − a₀)/σ) + Φ((−μ − a₀)/σ)]`, the probability of being outside the
+/// dead zone times the gain: how a slow offset of the input moves the mean reading (the
+/// quantities of [`predict_mean_reading`]).
+pub fn mean_reading_slope(model: &ThresholdModel, input_variance: f64) -> f64 {
+    let sigma = (input_variance + model.noise_variance).max(0.0).sqrt();
+    let mu = model.gravity_m_s2 + model.applied_m_s2 + model.bias_m_s2;
+    let a0 = model.threshold_m_s2;
+    if sigma <= 0.0 {
+        return if mu.abs() > a0 { model.gain } else { 0.0 };
+    }
+    let cdf = |z: f64| 0.5 * erfc(-z / std::f64::consts::SQRT_2);
+    model.gain * (cdf((mu - a0) / sigma) + cdf((-mu - a0) / sigma))
 }
 
 /// The rms of the accelerometer's input about its mean (`b₁`, what masks the threshold).
@@ -211,6 +238,33 @@ impl Estimator for InputRmsEstimator {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_slope_is_the_derivative_of_the_dead_zone_mean() {
+        let model = ThresholdModel {
+            gain: 1.1,
+            threshold_m_s2: 1.0,
+            gravity_m_s2: 0.2,
+            applied_m_s2: 0.3,
+            bias_m_s2: 0.0,
+            noise_variance: 0.0,
+        };
+        let var = 0.49;
+        let h = 1e-6;
+        let at = |d: f64| {
+            predict_mean_reading(
+                &ThresholdModel {
+                    applied_m_s2: model.applied_m_s2 + d,
+                    ..model
+                },
+                var,
+            )
+        };
+        let numeric = (at(h) - at(-h)) / (2.0 * h);
+        let slope = mean_reading_slope(&model, var);
+        // `erfc`'s fit is good to 1.2e-7 relative, in both the slope's Φ and the mean's.
+        assert!((slope / numeric - 1.0).abs() < 1e-6, "{slope} vs {numeric}");
+    }
 
     #[test]
     fn gaussian_dead_zone_mean_limits() {
