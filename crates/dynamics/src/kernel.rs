@@ -1,11 +1,12 @@
 //! Dense fused mat-vec kernels of the linear fast path.
 //!
 //! One step is `out = Σ_j M[:, j] z_j` with `z = [x; w]` (`x`: the `n` states, `w`: the input
-//! values of this step) and `M` stored column by column, each column padded to `RP` rows (a
-//! multiple of 4). For the common sizes the row count `RP` and the state count `NC` are
-//! compile-time constants, so the compiler unrolls the column loop, keeps `x` and the
-//! accumulators in vector registers and vectorises across rows (the axpy form: no horizontal
-//! sums). Two interleaved accumulator sets (even/odd columns) halve the dependency chain.
+//! values of this step) and `M` stored column by column, each column padded to a multiple of 4
+//! rows. For the common sizes the number of row groups of four `RV` and the state count `NC`
+//! are compile-time constants and the state-column loop is written out, so `x` and the
+//! accumulators stay in vector registers and every operation is on whole groups of four rows
+//! (the axpy form: no horizontal sums). Two or four interleaved accumulator sets shorten the
+//! dependency chain.
 //!
 //! On x86-64 CPUs with AVX2 the same code is also compiled with 256-bit vectors and selected at
 //! run time. Multiplies and adds are never fused (Rust does not contract `a*b + c`), and the
@@ -27,14 +28,17 @@ pub(crate) trait Kernel: Send + Sync + std::fmt::Debug {
     fn run_io(&mut self, u: &[f64], y: &mut [f64]) -> Result<(), usize>;
 }
 
-/// Fixed-size kernel: `RP` padded rows, `NC` state columns.
+/// Four consecutive rows of a column (one 256-bit vector with AVX2).
+type V4 = [f64; 4];
+
+/// Fixed-size kernel: `RV` groups of four padded rows (`4·RV` rows), `NC` state columns.
 #[derive(Debug)]
-struct Fixed<const RP: usize, const NC: usize> {
-    cols: Vec<[f64; RP]>,
-    cols_io: Vec<[f64; RP]>,
+struct Fixed<const RV: usize, const NC: usize> {
+    cols: Vec<[V4; RV]>,
+    cols_io: Vec<[V4; RV]>,
     m: usize,
     p: usize,
-    x: [f64; RP],
+    x: [V4; RV],
     isa: Isa,
 }
 
@@ -56,102 +60,163 @@ fn detect_isa() -> Isa {
     Isa::Portable
 }
 
-#[inline(always)]
-fn axpy<const RP: usize>(acc: &mut [f64; RP], c: &[f64; RP], v: f64) {
-    for r in 0..RP {
-        acc[r] += c[r] * v;
-    }
-}
-
-/// Number of interleaved accumulator sets for `RP` rows: four while they fit in the 16
-/// vector registers of AVX2 next to `x` and the products (`RP ≤ 8`), else two (measured
-/// faster at `RP = 12`, n = 8).
+/// Number of interleaved accumulator sets for `rp` padded rows: four while they fit in the 16
+/// vector registers of AVX2 next to `x` and the products (`rp ≤ 8`), else two. Part of the
+/// operation order, hence of the results: changing it changes every fast-path run's numbers
+/// in the last bits.
 const fn sets(rp: usize) -> usize {
     if rp <= 8 { 4 } else { 2 }
 }
 
-/// `M [x; w]` with `S = sets(RP)` interleaved accumulator sets (column `j` of `z = [x; w]` goes
-/// to set `j mod S`), summed as `(a0 + a1) + (a2 + a3)` (or `a0 + a1`): the dependency chain per
-/// step is about `(NC + m)/S` adds. The sets are separate locals so that they stay in registers;
-/// the operation order depends only on `RP` and `NC`, never on the instruction set.
+/// `c·v`, row by row.
 #[inline(always)]
-fn mv<const RP: usize, const NC: usize>(cols: &[[f64; RP]], x: &[f64; RP], w: &[f64]) -> [f64; RP] {
-    let s = sets(RP);
-    let cols = &cols[..NC + w.len()];
-    let (xc, wc) = cols.split_at(NC);
-    let (mut a0, mut a1, mut a2, mut a3) = ([0.0f64; RP], [0.0f64; RP], [0.0f64; RP], [0.0f64; RP]);
-    let mut j = 0;
-    if NC >= s {
-        // The first group initialises the sets (0 + v = v: the same values, one add fewer).
-        for r in 0..RP {
-            a0[r] = xc[0][r] * x[0];
-            a1[r] = xc[1][r] * x[1];
+fn mul<const RV: usize>(c: &[V4; RV], v: f64) -> [V4; RV] {
+    let mut o = [[0.0; 4]; RV];
+    for r in 0..RV {
+        for l in 0..4 {
+            o[r][l] = c[r][l] * v;
         }
-        if s == 4 {
-            for r in 0..RP {
-                a2[r] = xc[2][r] * x[2];
-                a3[r] = xc[3][r] * x[3];
+    }
+    o
+}
+
+/// `acc += c·v`, row by row (a multiply, then an add: never fused).
+#[inline(always)]
+fn axpy<const RV: usize>(acc: &mut [V4; RV], c: &[V4; RV], v: f64) {
+    for r in 0..RV {
+        for l in 0..4 {
+            acc[r][l] += c[r][l] * v;
+        }
+    }
+}
+
+/// Element `j` of a vector stored as groups of four.
+#[inline(always)]
+fn at<const RV: usize>(x: &[V4; RV], j: usize) -> f64 {
+    x[j / 4][j % 4]
+}
+
+/// `$body` once for each `$J` in `0..32` (a `const`), in order: the state-column loop of
+/// [`mv`] written out, so that every column index, accumulator set and element of `x` is a
+/// compile-time constant (`x` and the accumulators stay in vector registers, and the compiler's
+/// unrolling heuristics, which gave up at 16 states, play no part). Iterations with `$J ≥ NC`
+/// are removed at compile time.
+macro_rules! unroll32 {
+    ($J:ident => $body:block) => {
+        unroll32!(@ $J $body; 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15
+                              16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31)
+    };
+    (@ $J:ident $body:block; $($k:literal)*) => {
+        $( { const $J: usize = $k; $body } )*
+    };
+}
+
+/// `M [x; w]` with `S = sets(4·RV)` interleaved accumulator sets (column `j` of `z = [x; w]`
+/// goes to set `j mod S`, each set summing its columns in increasing `j`, the first `S` columns
+/// initialising the sets when `NC ≥ S`), summed as `(a0 + a1) + (a2 + a3)` (or `a0 + a1`): the
+/// dependency chain per step is about `(NC + m)/S` adds. The sets are separate locals so that
+/// they stay in registers; the operation order per output element depends only on `RV` and
+/// `NC`, never on the instruction set, and is the one of [`Dyn::mv`].
+#[inline(always)]
+fn mv<const RV: usize, const NC: usize>(cols: &[[V4; RV]], x: &[V4; RV], w: &[f64]) -> [V4; RV] {
+    const {
+        assert!(
+            NC <= 32 && NC <= 4 * RV,
+            "unroll32 covers at most 32 state columns"
+        )
+    };
+    let s = sets(4 * RV);
+    let m = w.len();
+    let (xc, wc) = cols[..NC + m].split_at(NC);
+    let Ok::<&[[V4; RV]; NC], _>(xc) = xc.try_into() else {
+        unreachable!("split_at(NC) gives NC columns")
+    };
+    let zero = [[0.0f64; 4]; RV];
+    let (mut a0, mut a1, mut a2, mut a3) = (zero, zero, zero, zero);
+    macro_rules! acc {
+        ($set:expr, $c:expr, $v:expr) => {
+            match $set {
+                0 => axpy(&mut a0, $c, $v),
+                1 => axpy(&mut a1, $c, $v),
+                2 => axpy(&mut a2, $c, $v),
+                _ => axpy(&mut a3, $c, $v),
+            }
+        };
+    }
+    unroll32!(J => {
+        if J < NC {
+            let v = at(x, J);
+            if J < s && NC >= s {
+                // The first group initialises the sets (0 + v = v: the same values, one add
+                // fewer).
+                match J {
+                    0 => a0 = mul(&xc[J], v),
+                    1 => a1 = mul(&xc[J], v),
+                    2 => a2 = mul(&xc[J], v),
+                    _ => a3 = mul(&xc[J], v),
+                }
+            } else {
+                acc!(J % s, &xc[J], v);
             }
         }
-        j = s;
-    }
-    while j + s <= NC {
-        axpy(&mut a0, &xc[j], x[j]);
-        axpy(&mut a1, &xc[j + 1], x[j + 1]);
-        if s == 4 {
-            axpy(&mut a2, &xc[j + 2], x[j + 2]);
-            axpy(&mut a3, &xc[j + 3], x[j + 3]);
+    });
+    // The input columns, continuing the j mod S rotation: groups of S (constant sets within a
+    // group), then the rest.
+    let base = NC % s;
+    let mut i = 0;
+    while i + s <= m {
+        for t in 0..s {
+            acc!((base + t) % s, &wc[i + t], w[i + t]);
         }
-        j += s;
+        i += s;
     }
-    // Remaining state columns, then the input columns, continuing the j mod S rotation.
-    let mut col = j;
-    for c in &xc[j..] {
-        let v = x[col];
-        match col % s {
-            0 => axpy(&mut a0, c, v),
-            1 => axpy(&mut a1, c, v),
-            2 => axpy(&mut a2, c, v),
-            _ => axpy(&mut a3, c, v),
+    for t in 0..s - 1 {
+        if i + t < m {
+            acc!((base + t) % s, &wc[i + t], w[i + t]);
         }
-        col += 1;
     }
-    for (c, &wi) in wc.iter().zip(w) {
-        match col % s {
-            0 => axpy(&mut a0, c, wi),
-            1 => axpy(&mut a1, c, wi),
-            2 => axpy(&mut a2, c, wi),
-            _ => axpy(&mut a3, c, wi),
-        }
-        col += 1;
-    }
-    let mut out = [0.0f64; RP];
-    if s == 4 {
-        for r in 0..RP {
-            out[r] = (a0[r] + a1[r]) + (a2[r] + a3[r]);
-        }
-    } else {
-        for r in 0..RP {
-            out[r] = a0[r] + a1[r];
+    let mut out = zero;
+    for r in 0..RV {
+        for l in 0..4 {
+            out[r][l] = if s == 4 {
+                (a0[r][l] + a1[r][l]) + (a2[r][l] + a3[r][l])
+            } else {
+                a0[r][l] + a1[r][l]
+            };
         }
     }
     out
 }
 
+/// [`mv`] compiled once per size for the baseline instruction set, not inlined: the portable
+/// step and the (rare) replay of a block that went non-finite. The results are those of the
+/// inlined [`mv`] with any instruction set, bit for bit (same operations in the same order,
+/// never fused), so the replay may use it from a loop compiled for AVX2.
+#[inline(never)]
+fn mv_outlined<const RV: usize, const NC: usize>(
+    cols: &[[V4; RV]],
+    x: &[V4; RV],
+    w: &[f64],
+) -> [V4; RV] {
+    mv::<RV, NC>(cols, x, w)
+}
+
 /// Steps per non-finiteness check block (see [`run_io_body`]).
 const CHECK_BLOCK: usize = 64;
 
-/// Copy `out[NC..NC + y.len()]` into `y` without a `memcpy` call for the common sizes.
+/// Copy rows `NC..NC + y.len()` of `out` into `y`, element by element (a slice copy of the
+/// flattened `out` takes its address, which kept it out of registers and halved the speed).
 #[inline(always)]
-fn put_y<const RP: usize, const NC: usize>(out: &[f64; RP], y: &mut [f64]) {
-    match y.len() {
-        1 => y[0] = out[NC],
-        2 => {
-            y[0] = out[NC];
-            y[1] = out[NC + 1];
-        }
-        p => y.copy_from_slice(&out[NC..NC + p]),
+fn put_y<const RV: usize, const NC: usize>(out: &[V4; RV], y: &mut [f64]) {
+    for (i, yi) in y.iter_mut().enumerate() {
+        *yi = at(out, NC + i);
     }
+}
+
+/// Whether the `NC` states are all finite.
+#[inline(always)]
+fn finite<const RV: usize, const NC: usize>(x: &[V4; RV]) -> bool {
+    (0..NC).all(|j| at(x, j).is_finite())
 }
 
 /// The input-sequence loop. Non-finiteness is absorbing in this dense kernel (every output
@@ -160,9 +225,9 @@ fn put_y<const RP: usize, const NC: usize>(out: &[f64; RP], y: &mut [f64]) {
 /// state with a per-step check, so the failing step is found exactly and the outputs written
 /// are the same. No per-step cost.
 #[inline(always)]
-fn run_io_body<const RP: usize, const NC: usize>(
-    cols: &[[f64; RP]],
-    x: &mut [f64; RP],
+fn run_io_body<const RV: usize, const NC: usize>(
+    cols: &[[V4; RV]],
+    x: &mut [V4; RV],
     m: usize,
     p: usize,
     u: &[f64],
@@ -176,17 +241,17 @@ fn run_io_body<const RP: usize, const NC: usize>(
         let snap = xl;
         let (ub, yb) = (&u[k0 * m..k1 * m], &mut y[k0 * p..k1 * p]);
         for (uk, yk) in ub.chunks_exact(m).zip(yb.chunks_exact_mut(p)) {
-            let out = mv::<RP, NC>(cols, &xl, uk);
-            put_y::<RP, NC>(&out, yk);
+            let out = mv::<RV, NC>(cols, &xl, uk);
+            put_y::<RV, NC>(&out, yk);
             xl = out;
         }
-        if !xl[..NC].iter().all(|v| v.is_finite()) {
+        if !finite::<RV, NC>(&xl) {
             xl = snap;
             for k in k0..k1 {
-                let out = mv::<RP, NC>(cols, &xl, &u[k * m..(k + 1) * m]);
-                put_y::<RP, NC>(&out, &mut y[k * p..(k + 1) * p]);
+                let out = mv_outlined::<RV, NC>(cols, &xl, &u[k * m..(k + 1) * m]);
+                put_y::<RV, NC>(&out, &mut y[k * p..(k + 1) * p]);
                 xl = out;
-                if !xl[..NC].iter().all(|v| v.is_finite()) {
+                if !finite::<RV, NC>(&xl) {
                     *x = xl;
                     return Err(k);
                 }
@@ -200,29 +265,29 @@ fn run_io_body<const RP: usize, const NC: usize>(
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn step_avx2<const RP: usize, const NC: usize>(cols: &[[f64; RP]], x: &mut [f64; RP], w: &[f64]) {
-    *x = mv::<RP, NC>(cols, x, w);
+fn step_avx2<const RV: usize, const NC: usize>(cols: &[[V4; RV]], x: &mut [V4; RV], w: &[f64]) {
+    *x = mv::<RV, NC>(cols, x, w);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn run_io_avx2<const RP: usize, const NC: usize>(
-    cols: &[[f64; RP]],
-    x: &mut [f64; RP],
+fn run_io_avx2<const RV: usize, const NC: usize>(
+    cols: &[[V4; RV]],
+    x: &mut [V4; RV],
     m: usize,
     p: usize,
     u: &[f64],
     y: &mut [f64],
 ) -> Result<(), usize> {
-    run_io_body::<RP, NC>(cols, x, m, p, u, y)
+    run_io_body::<RV, NC>(cols, x, m, p, u, y)
 }
 
-impl<const RP: usize, const NC: usize> Kernel for Fixed<RP, NC> {
+impl<const RV: usize, const NC: usize> Kernel for Fixed<RV, NC> {
     fn load(&mut self, x: &[f64]) {
-        self.x[..NC].copy_from_slice(x);
+        self.x.as_flattened_mut()[..NC].copy_from_slice(x);
     }
     fn state(&self) -> &[f64] {
-        &self.x[..NC]
+        &self.x.as_flattened()[..NC]
     }
     #[inline]
     #[allow(unsafe_code)]
@@ -232,10 +297,10 @@ impl<const RP: usize, const NC: usize> Kernel for Fixed<RP, NC> {
             // `is_x86_feature_detected!` that this CPU has every feature the called function
             // enables; the functions have no other precondition.
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx2 => unsafe { step_avx2::<RP, NC>(&self.cols, &mut self.x, w) },
-            Isa::Portable => self.x = mv::<RP, NC>(&self.cols, &self.x, w),
+            Isa::Avx2 => unsafe { step_avx2::<RV, NC>(&self.cols, &mut self.x, w) },
+            Isa::Portable => self.x = mv_outlined::<RV, NC>(&self.cols, &self.x, w),
         }
-        &self.x
+        self.x.as_flattened()
     }
     #[allow(unsafe_code)]
     fn run_io(&mut self, u: &[f64], y: &mut [f64]) -> Result<(), usize> {
@@ -243,8 +308,8 @@ impl<const RP: usize, const NC: usize> Kernel for Fixed<RP, NC> {
         match self.isa {
             // SAFETY: as in `step`.
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx2 => unsafe { run_io_avx2::<RP, NC>(&self.cols_io, &mut self.x, m, p, u, y) },
-            Isa::Portable => run_io_body::<RP, NC>(&self.cols_io, &mut self.x, m, p, u, y),
+            Isa::Avx2 => unsafe { run_io_avx2::<RV, NC>(&self.cols_io, &mut self.x, m, p, u, y) },
+            Isa::Portable => run_io_body::<RV, NC>(&self.cols_io, &mut self.x, m, p, u, y),
         }
     }
 }
@@ -326,28 +391,28 @@ impl Kernel for Dyn {
     }
 }
 
-fn to_cols<const RP: usize>(v: &[f64]) -> Vec<[f64; RP]> {
-    v.chunks_exact(RP)
+fn to_cols<const RV: usize>(v: &[f64]) -> Vec<[V4; RV]> {
+    v.chunks_exact(4 * RV)
         .map(|c| {
-            let mut a = [0.0; RP];
-            a.copy_from_slice(c);
+            let mut a = [[0.0; 4]; RV];
+            a.as_flattened_mut().copy_from_slice(c);
             a
         })
         .collect()
 }
 
-fn fixed<const RP: usize, const NC: usize>(
+fn fixed<const RV: usize, const NC: usize>(
     m: usize,
     p: usize,
     cols: &[f64],
     cols_io: &[f64],
 ) -> Box<dyn Kernel> {
-    Box::new(Fixed::<RP, NC> {
-        cols: to_cols::<RP>(cols),
-        cols_io: to_cols::<RP>(cols_io),
+    Box::new(Fixed::<RV, NC> {
+        cols: to_cols::<RV>(cols),
+        cols_io: to_cols::<RV>(cols_io),
         m,
         p,
-        x: [0.0; RP],
+        x: [[0.0; 4]; RV],
         isa: detect_isa(),
     })
 }
@@ -361,8 +426,8 @@ pub(crate) enum KernelChoice {
 }
 
 macro_rules! dispatch {
-    ($rp:expr, $n:expr, $m:expr, $p:expr, $c:expr, $cio:expr; $( ($R:literal; $($N:literal),*) ),* ) => {
-        match ($rp, $n) {
+    ($rv:expr, $n:expr, $m:expr, $p:expr, $c:expr, $cio:expr; $( ($R:literal; $($N:literal),*) ),* ) => {
+        match ($rv, $n) {
             $( $( ($R, $N) => return fixed::<$R, $N>($m, $p, $c, $cio), )* )*
             _ => {}
         }
@@ -380,15 +445,16 @@ pub(crate) fn make_kernel(
     cols_io: &[f64],
     choice: KernelChoice,
 ) -> Box<dyn Kernel> {
-    if choice == KernelChoice::Best && n > 0 {
-        dispatch!(rp, n, m_io, p, cols, cols_io;
-            (4; 1, 2, 3),
-            (8; 2, 3, 4, 5, 6, 7),
-            (12; 6, 7, 8, 9, 10, 11),
-            (16; 10, 11, 12, 13, 14, 15),
-            (20; 14, 15, 16, 17, 18, 19),
-            (24; 18, 19, 20, 21, 22, 23),
-            (32; 24, 26, 28, 30, 31)
+    if choice == KernelChoice::Best && n > 0 && rp.is_multiple_of(4) {
+        // (row groups of four; state counts)
+        dispatch!(rp / 4, n, m_io, p, cols, cols_io;
+            (1; 1, 2, 3),
+            (2; 2, 3, 4, 5, 6, 7),
+            (3; 6, 7, 8, 9, 10, 11),
+            (4; 10, 11, 12, 13, 14, 15),
+            (5; 14, 15, 16, 17, 18, 19),
+            (6; 18, 19, 20, 21, 22, 23),
+            (8; 24, 26, 28, 30, 31)
         );
     }
     Box::new(Dyn {
