@@ -406,6 +406,7 @@ fn fixed<const RV: usize, const NC: usize>(
     p: usize,
     cols: &[f64],
     cols_io: &[f64],
+    isa: Isa,
 ) -> Box<dyn Kernel> {
     Box::new(Fixed::<RV, NC> {
         cols: to_cols::<RV>(cols),
@@ -413,22 +414,25 @@ fn fixed<const RV: usize, const NC: usize>(
         m,
         p,
         x: [[0.0; 4]; RV],
-        isa: detect_isa(),
+        isa,
     })
 }
 
-/// Whether to use the runtime-size kernel even where a fixed one exists (tests).
+/// Which kernel to build: the best for the size and the CPU, or (tests) the runtime-size kernel
+/// even where a fixed one exists, or the fixed one without AVX2.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum KernelChoice {
     Best,
     #[allow(dead_code)]
     Dynamic,
+    #[allow(dead_code)]
+    Portable,
 }
 
 macro_rules! dispatch {
-    ($rv:expr, $n:expr, $m:expr, $p:expr, $c:expr, $cio:expr; $( ($R:literal; $($N:literal),*) ),* ) => {
+    ($rv:expr, $n:expr, $m:expr, $p:expr, $c:expr, $cio:expr, $isa:expr; $( ($R:literal; $($N:literal),*) ),* ) => {
         match ($rv, $n) {
-            $( $( ($R, $N) => return fixed::<$R, $N>($m, $p, $c, $cio), )* )*
+            $( $( ($R, $N) => return fixed::<$R, $N>($m, $p, $c, $cio, $isa), )* )*
             _ => {}
         }
     };
@@ -445,9 +449,13 @@ pub(crate) fn make_kernel(
     cols_io: &[f64],
     choice: KernelChoice,
 ) -> Box<dyn Kernel> {
-    if choice == KernelChoice::Best && n > 0 && rp.is_multiple_of(4) {
+    if choice != KernelChoice::Dynamic && n > 0 && rp.is_multiple_of(4) {
+        let isa = match choice {
+            KernelChoice::Portable => Isa::Portable,
+            _ => detect_isa(),
+        };
         // (row groups of four; state counts)
-        dispatch!(rp / 4, n, m_io, p, cols, cols_io;
+        dispatch!(rp / 4, n, m_io, p, cols, cols_io, isa;
             (1; 1, 2, 3),
             (2; 2, 3, 4, 5, 6, 7),
             (3; 6, 7, 8, 9, 10, 11),
@@ -474,19 +482,28 @@ pub(crate) fn make_kernel(
 mod tests {
     use super::*;
 
-    /// The fixed-size kernels (with whatever instruction set this CPU selects) and the runtime
-    /// fallback give bit-identical results.
+    /// The fixed-size kernels (with whatever instruction set this CPU selects, and without
+    /// AVX2) and the runtime fallback give bit-identical results, which agree with a plain
+    /// mat-vec to rounding. The sizes cover every row-group count of the fixed kernels, fewer
+    /// states than accumulator sets, and input counts that fill the input-column groups of
+    /// [`mv`] exactly, partly, and more than once.
     #[test]
     fn fixed_and_dynamic_kernels_are_bit_identical() {
         let s = padsim_random::StreamSeed::new(1, "kernel-test");
         for (n, m, p) in [
-            (2usize, 1usize, 1usize),
+            (1usize, 1usize, 1usize),
+            (2, 1, 1),
+            (3, 5, 1),
             (4, 1, 2),
             (6, 2, 2),
+            (7, 5, 2),
             (8, 1, 2),
             (9, 3, 1),
+            (12, 4, 4),
             (16, 1, 2),
             (18, 2, 3),
+            (22, 3, 2),
+            (31, 2, 1),
         ] {
             let rp = (n + p).div_ceil(4) * 4;
             let cols: Vec<f64> = (0..rp * (n + m))
@@ -503,27 +520,57 @@ mod tests {
                 .collect();
             let mut ya = vec![0.0; 500 * p];
             let mut yb = vec![0.0; 500 * p];
-            let mut ka = make_kernel(rp, n, m, p, &cols, &cols, KernelChoice::Best);
-            let mut kb = make_kernel(rp, n, m, p, &cols, &cols, KernelChoice::Dynamic);
             let x0: Vec<f64> = (0..n).map(|i| i as f64 * 0.1 - 0.3).collect();
-            ka.load(&x0);
+            // Plain mat-vec, one running sum per row in column order.
+            let mut yr = vec![0.0; 500 * p];
+            let mut xr = x0.clone();
+            for (uk, yk) in u.chunks_exact(m).zip(yr.chunks_exact_mut(p)) {
+                let z: Vec<f64> = xr.iter().chain(uk).copied().collect();
+                let out: Vec<f64> = (0..n + p)
+                    .map(|r| {
+                        z.iter()
+                            .enumerate()
+                            .map(|(j, zj)| cols[j * rp + r] * zj)
+                            .sum()
+                    })
+                    .collect();
+                yk.copy_from_slice(&out[n..]);
+                xr.copy_from_slice(&out[..n]);
+            }
+            let mut kb = make_kernel(rp, n, m, p, &cols, &cols, KernelChoice::Dynamic);
             kb.load(&x0);
-            ka.run_io(&u, &mut ya).unwrap();
             kb.run_io(&u, &mut yb).unwrap();
+            let scale = yr.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let err = yb
+                .iter()
+                .zip(&yr)
+                .fold(0.0f64, |a, (b, r)| a.max((b - r).abs()));
             assert!(
-                ya.iter().zip(&yb).all(|(a, b)| a.to_bits() == b.to_bits()),
-                "n = {n}: run_io differs"
+                err <= 1e-12 * scale,
+                "n = {n}: {err:e} from the plain mat-vec (of {scale:e})"
             );
-            for k in 0..50 {
-                let a = ka.step(&u[k * m..(k + 1) * m]).to_vec();
-                let b = kb.step(&u[k * m..(k + 1) * m]).to_vec();
+            for choice in [KernelChoice::Best, KernelChoice::Portable] {
+                let mut ka = make_kernel(rp, n, m, p, &cols, &cols, choice);
+                let mut kb = make_kernel(rp, n, m, p, &cols, &cols, KernelChoice::Dynamic);
+                ka.load(&x0);
+                kb.load(&x0);
+                ka.run_io(&u, &mut ya).unwrap();
+                kb.run_io(&u, &mut yb).unwrap();
                 assert!(
-                    a[..n + p]
-                        .iter()
-                        .zip(&b[..n + p])
-                        .all(|(x, y)| x.to_bits() == y.to_bits()),
-                    "n = {n}: step differs"
+                    ya.iter().zip(&yb).all(|(a, b)| a.to_bits() == b.to_bits()),
+                    "n = {n}, {choice:?}: run_io differs"
                 );
+                for k in 0..50 {
+                    let a = ka.step(&u[k * m..(k + 1) * m]).to_vec();
+                    let b = kb.step(&u[k * m..(k + 1) * m]).to_vec();
+                    assert!(
+                        a[..n + p]
+                            .iter()
+                            .zip(&b[..n + p])
+                            .all(|(x, y)| x.to_bits() == y.to_bits()),
+                        "n = {n}, {choice:?}: step {k} differs"
+                    );
+                }
             }
         }
     }
@@ -537,7 +584,11 @@ mod tests {
         cols[1] = 1.0; // C
         let u = vec![0.0; 2000];
         let mut y = vec![0.0; 2000];
-        for choice in [KernelChoice::Best, KernelChoice::Dynamic] {
+        for choice in [
+            KernelChoice::Best,
+            KernelChoice::Portable,
+            KernelChoice::Dynamic,
+        ] {
             let mut k = make_kernel(rp, 1, 1, 1, &cols, &cols, choice);
             k.load(&[1.0]);
             let e = k.run_io(&u, &mut y).unwrap_err();
