@@ -25,6 +25,7 @@ def main():
     results, readme, machine = sys.argv[1], sys.argv[2], sys.argv[3]
     pad, c, cerr, py, pyerr = {}, {}, {}, {}, {}
     pad_med, c_med = {}, {}
+    pad_cpu, c_cpu = {}, {}  # per second of the thread's CPU time: lists over the rounds
     mit, mit_err, mit_py = {}, {}, {}
     synth_rust, synth_py = 0.0, 0.0
     versions = ""
@@ -37,13 +38,17 @@ def main():
             continue
         if line.startswith("# python"):
             versions = line[2:].strip()
-        elif f[0] == "padsim" and len(f) == 5 and f[1].isdigit():
+        elif f[0] == "padsim" and len(f) in (5, 7) and f[1].isdigit():
             best(pad, (int(f[1]), f[4]), float(f[3]))
             pad_med.setdefault((int(f[1]), f[4]), []).append(float(f[2]))
-        elif f[0] == "c" and len(f) == 7:
+            if len(f) == 7:
+                pad_cpu.setdefault((int(f[1]), f[4]), []).append((float(f[5]), float(f[6])))
+        elif f[0] == "c" and len(f) in (7, 9):
             best(c, int(f[1]), float(f[3]))
             c_med.setdefault(int(f[1]), []).append(float(f[2]))
             cerr[int(f[1])] = (float(f[5]), float(f[6]))
+            if len(f) == 9:
+                c_cpu.setdefault(int(f[1]), []).append((float(f[7]), float(f[8])))
         elif f[0] == "py" and len(f) == 6:
             best(py, (int(f[1]), f[4]), float(f[3]))
             pyerr[(int(f[1]), f[4])] = float(f[5])
@@ -66,28 +71,46 @@ def main():
     out = []
     out.append(open(machine, encoding="utf-8").read().strip())
     out.append("")
+    med = lambda v: sorted(v)[len(v) // 2] if v else 0.0  # noqa: E731
+    ratio = lambda a, b: f"{a / b:.2f}" if a and b else "–"  # noqa: E731
     out.append("**Linear systems** (`perf_systems.rs`: n states, 1 input, 2 outputs, dense A, unit "
-               "white input, dt = 1e-3 s; best steps/s over all rounds; padsim through "
-               "`Simulator::run_inputs`, the whole simulator API):")
+               "white input, dt = 1e-3 s; padsim through `Simulator::run_inputs`, the whole "
+               "simulator API). Rates in steps/s, per wall second (best and median over all "
+               "rounds) and per second of the thread's CPU time (best over all rounds, and the "
+               "median of the rounds' medians), which the machine's other processes do not "
+               "inflate — the honest comparison on a loaded machine:")
     out.append("")
-    out.append("| n | padsim ZOH | padsim RK4 (P4 matrix) | C ZOH simd4 -O3 | padsim ZOH / C (best) | "
-               "(medians) | "
-               "max\\|dy\\| padsim vs C | scipy lsim | padsim / lsim | control.forced_response "
-               "| padsim / forced_response | lsim, forced_response err vs exact FOH |")
-    out.append("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    out.append("| n | padsim ZOH | padsim RK4 (P4 matrix) | C ZOH simd4 -O3 | padsim ZOH / C, wall "
+               "(best) | (medians) | padsim ZOH CPU-time rate | C CPU-time rate | padsim ZOH / C, "
+               "CPU time (best) | (medians) | max\\|dy\\| padsim vs C |")
+    out.append("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for n in (4, 8, 16):
         z = pad.get((n, "zoh"), 0.0)
         r = pad.get((n, "rk4-matrix"), 0.0)
         cz = c.get(n, 0.0)
+        dy, ymax = cerr.get(n, (float("nan"), float("nan")))
+        zm, cm = med(pad_med.get((n, "zoh"), [])), med(c_med.get(n, []))
+        zc = pad_cpu.get((n, "zoh"), [])
+        cc = c_cpu.get(n, [])
+        zcb, ccb = max((b for _, b in zc), default=0.0), max((b for _, b in cc), default=0.0)
+        zcm, ccm = med([m for m, _ in zc]), med([m for m, _ in cc])
+        out.append(
+            f"| {n} | {z:.3e} | {r:.3e} | {cz:.3e} | **{ratio(z, cz)}** | {ratio(zm, cm)} | "
+            f"{zcb:.3e} | {ccb:.3e} | **{ratio(zcb, ccb)}** | {ratio(zcm, ccm)} | "
+            f"{dy:.1e} (of {ymax:.1f}) |")
+    out.append("")
+    out.append("The same systems and input in Python (best wall-clock rates; every output checked "
+               "against the exact first-order-hold map):")
+    out.append("")
+    out.append("| n | scipy lsim | padsim ZOH / lsim | control.forced_response | padsim ZOH / "
+               "forced_response | lsim, forced_response err vs exact FOH |")
+    out.append("|---:|---:|---:|---:|---:|---:|")
+    for n in (4, 8, 16):
+        z = pad.get((n, "zoh"), 0.0)
         ls = py.get((n, "scipy.signal.lsim"), 0.0)
         fr = py.get((n, "control.forced_response"), 0.0)
-        dy, ymax = cerr.get(n, (float("nan"), float("nan")))
-        med = lambda v: sorted(v)[len(v) // 2] if v else 0.0  # noqa: E731
-        zm, cm = med(pad_med.get((n, "zoh"), [])), med(c_med.get(n, []))
         out.append(
-            f"| {n} | {z:.3e} | {r:.3e} | {cz:.3e} | **{z / cz if cz else 0:.2f}** | "
-            f"{zm / cm if cm else 0:.2f} | "
-            f"{dy:.1e} (of {ymax:.1f}) | {ls:.3e} | **{z / ls if ls else 0:.0f}×** | {fr:.3e} | "
+            f"| {n} | {ls:.3e} | **{z / ls if ls else 0:.0f}×** | {fr:.3e} | "
             f"**{z / fr if fr else 0:.0f}×** | "
             f"{pyerr.get((n, 'scipy.signal.lsim'), float('nan')):.1e}, "
             f"{pyerr.get((n, 'control.forced_response'), float('nan')):.1e} |")
@@ -127,8 +150,8 @@ def main():
         out.append("**Designs**, simulated seconds per wall second (from `padsim bench designs "
                    "--short -j 1`: each run's wall time, its frequency-domain prediction "
                    "included — a fixed ~1–2 s per run, which these short runs do not amortise; "
-                   "the criterion bench `benches/steps.rs` of the `perf` branch will measure "
-                   "the stepping alone):")
+                   "`cargo bench --bench slice` gives each design's steps per second with every "
+                   "noise source on, over its warm-up and one simulated hour):")
         out.append("")
         out.append("| design | run | simulated s | wall s | simulated s / wall s |")
         out.append("|---|---|---:|---:|---:|")

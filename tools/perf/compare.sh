@@ -5,7 +5,8 @@
 #   tools/perf/compare.sh [N] [ROUNDS]      (from the repository root)
 #
 # Rounds alternate padsim and C so that a busy phase of the (shared) machine hits both; the
-# summary uses the best rate of each over all rounds and prints padsim / C and padsim / lsim.
+# summary uses the best rate of each over all rounds and prints padsim / C (per wall second and
+# per second of CPU time) and padsim / lsim.
 set -eu
 N=${1:-1e6}
 ROUNDS=${2:-3}
@@ -29,15 +30,15 @@ fi
 echo
 echo "summary (best steps/s over all rounds; N = $N, dt = 1e-3, 1 input, 2 outputs)"
 awk '
-$1 == "padsim" { k = $2 " " $5; if ($4 > p[k]) p[k] = $4 }
-$1 == "c"      { if ($4 > c[$2]) c[$2] = $4; err[$2] = $6 }
+$1 == "padsim" { k = $2 " " $5; if ($4 > p[k]) p[k] = $4; if ($7 > pc[k]) pc[k] = $7 }
+$1 == "c"      { if ($4 > c[$2]) c[$2] = $4; if ($9 > cc[$2]) cc[$2] = $9; err[$2] = $6 }
 $1 == "py" && $5 == "scipy.signal.lsim" { if ($4 > py[$2]) py[$2] = $4 }
 END {
-    printf "%4s %12s %12s %12s %12s %9s %11s %9s\n", "n", "padsim zoh", "padsim rk4P4", "C zoh simd4", "scipy lsim", "zoh/C", "zoh/lsim", "max|dy|"
+    printf "%4s %12s %12s %12s %12s %9s %11s %11s %9s\n", "n", "padsim zoh", "padsim rk4P4", "C zoh simd4", "scipy lsim", "zoh/C", "zoh/C cpu", "zoh/lsim", "max|dy|"
     split("4 8 16", ns, " ")
     for (i = 1; i <= 3; i++) {
         n = ns[i]
         z = p[n " zoh"]; r = p[n " rk4-matrix"]
-        printf "%4d %12.3e %12.3e %12.3e %12.3e %9.2f %11.0f %9s\n", n, z, r, c[n], py[n], z / c[n], (py[n] > 0 ? z / py[n] : 0), err[n]
+        printf "%4d %12.3e %12.3e %12.3e %12.3e %9.2f %11.2f %11.0f %9s\n", n, z, r, c[n], py[n], z / c[n], (cc[n] > 0 ? pc[n " zoh"] / cc[n] : 0), (py[n] > 0 ? z / py[n] : 0), err[n]
     }
 }' "$OUT"

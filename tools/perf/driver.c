@@ -5,7 +5,9 @@
  *
  *   cc -O3 -march=native -o driver driver.c limit.c && ./driver DIR [N] [REPEATS]
  *
- * Prints one line per n: "c <n> <steps/s median> <steps/s best> zoh-simd4 <max|dy|> <max|y|>".
+ * Prints one line per n: "c <n> <steps/s median> <steps/s best> zoh-simd4 <max|dy|> <max|y|>
+ * <steps/cpu-s median> <steps/cpu-s best>" (the last two per second of the thread's CPU time,
+ * which a shared machine's other processes do not inflate).
  */
 #include <math.h>
 #include <stdio.h>
@@ -36,6 +38,13 @@ static double now(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 static int cmp(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -59,21 +68,25 @@ int main(int argc, char **argv)
         snprintf(name, sizeof name, "n%d_D.f64", n);   double *D = load(dir, name, 2);
         snprintf(name, sizeof name, "n%d_y.f64", n);   double *yr = load(dir, name, 2 * N);
         lim_zoh(n, 2, N, AdT, Bd, C, D, u, y); /* warm-up */
-        double rates[64];
+        double rates[64], crates[64];
         if (reps > 64) reps = 64;
         for (int r = 0; r < reps; r++) {
-            double t0 = now();
+            double t0 = now(), c0 = cpu_now();
             lim_zoh(n, 2, N, AdT, Bd, C, D, u, y);
+            double c1 = cpu_now();
             rates[r] = N / (now() - t0);
+            crates[r] = N / (c1 - c0);
         }
         qsort(rates, reps, sizeof(double), cmp);
+        qsort(crates, reps, sizeof(double), cmp);
         double dmax = 0, ymax = 0;
         for (long k = 0; k < 2 * N; k++) {
             double d = fabs(y[k] - yr[k]);
             if (d > dmax) dmax = d;
             if (fabs(y[k]) > ymax) ymax = fabs(y[k]);
         }
-        printf("c %d %.4e %.4e zoh-simd4 %.3e %.3e\n", n, rates[reps / 2], rates[reps - 1], dmax, ymax);
+        printf("c %d %.4e %.4e zoh-simd4 %.3e %.3e %.4e %.4e\n", n, rates[reps / 2], rates[reps - 1],
+               dmax, ymax, crates[reps / 2], crates[reps - 1]);
         free(AdT); free(Bd); free(C); free(D); free(yr);
     }
     free(u); free(y);

@@ -1,6 +1,6 @@
 //! Steps per second of linear diagrams of 4, 8 and 16 states (1 input, 2 outputs, dense A;
 //! the systems of `examples/perf_systems.rs`, like the shared baseline
-//! `/work/shared/perf/peers.py`), for:
+//! `../shared/perf/peers.py`), for:
 //! - `zoh/inputs`: exact ZOH through `Simulator::run_inputs` (the `lsim` convention, the same
 //!   work as the C reference kernel of `tools/perf/limit.c`);
 //! - `rk4-matrix/inputs`: RK4 as the precomputed `P4` matrix, same loop;

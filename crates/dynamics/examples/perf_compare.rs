@@ -4,9 +4,13 @@
 //! the test systems for n = 4, 8, 16 (see `perf_systems.rs`), times padsim's simulation of
 //! N steps (default 1e6) through `Simulator::run_inputs` for exact ZOH and for RK4 (the
 //! precomputed P4 matrix path, and the generic four-stage path on 1e5 steps), prints steps/s
-//! (median and best of REPEATS, default 5; a fourth argument restricts the run to one n), and writes, for the C driver,
+//! (median and best of REPEATS, default 5; a fourth argument restricts the run to one n) per
+//! wall second and per second of the thread's CPU time (which a shared machine's other
+//! processes do not inflate: the honest rate under load), and writes, for the C driver,
 //! `DIR/n{n}_{AdT,Bd,C,D,A,B}.f64`, `DIR/u.f64` and padsim's ZOH output `DIR/n{n}_y.f64`
 //! (raw little-endian f64).
+//!
+//! Output lines: `padsim <n> <wall median> <wall best> <method> <cpu median> <cpu best>`.
 
 #[path = "perf_systems.rs"]
 mod perf_systems;
@@ -36,22 +40,35 @@ fn row_major(m: &nalgebra::DMatrix<f64>) -> Vec<f64> {
     m.transpose().as_slice().to_vec()
 }
 
+/// CPU time of this thread, in seconds.
+fn thread_cpu_s() -> f64 {
+    let t = rustix::time::clock_gettime(rustix::time::ClockId::ThreadCPUTime);
+    t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64
+}
+
+/// Median and best of a set of rates.
+fn med_best(mut rates: Vec<f64>) -> (f64, f64) {
+    rates.sort_by(|a, b| a.total_cmp(b));
+    (rates[rates.len() / 2], *rates.last().unwrap())
+}
+
+/// Steps/s of `repeats` runs: (wall median, wall best), (CPU median, CPU best).
 fn time_run(
     sim_of: &dyn Fn() -> Simulator,
     u: &[f64],
     y: &mut [f64],
     repeats: usize,
-) -> (f64, f64) {
-    let mut rates = Vec::new();
+) -> ((f64, f64), (f64, f64)) {
+    let (mut wall, mut cpu) = (Vec::new(), Vec::new());
     for _ in 0..repeats {
         let mut sim = sim_of();
-        let t = Instant::now();
+        let (t, c) = (Instant::now(), thread_cpu_s());
         sim.run_inputs(u, y).expect("run");
-        let dt = t.elapsed().as_secs_f64();
-        rates.push(u.len() as f64 / dt);
+        let (dt, dc) = (t.elapsed().as_secs_f64(), thread_cpu_s() - c);
+        wall.push(u.len() as f64 / dt);
+        cpu.push(u.len() as f64 / dc);
     }
-    rates.sort_by(|a, b| a.total_cmp(b));
-    (rates[rates.len() / 2], *rates.last().unwrap())
+    (med_best(wall), med_best(cpu))
 }
 
 fn main() {
@@ -71,7 +88,7 @@ fn main() {
     let u = perf_systems::test_input(n_steps, 1);
     write_f64(&dir.join("u.f64"), &u);
     let mut y = vec![0.0; 2 * n_steps];
-    println!("padsim n steps/s(median) steps/s(best) method");
+    println!("padsim n steps/s(median) steps/s(best) method steps/cpu-s(median) steps/cpu-s(best)");
     for n in [4usize, 8, 16] {
         if only.is_some_and(|o| o != n) {
             continue;
@@ -114,8 +131,8 @@ fn main() {
                 .expect("simulator")
             };
             let len = if fast { n_steps } else { n_steps / 10 };
-            let (med, best) = time_run(&mk, &u[..len], &mut y[..2 * len], repeats);
-            println!("padsim {n} {med:.4e} {best:.4e} {label}");
+            let ((med, best), (cmed, cbest)) = time_run(&mk, &u[..len], &mut y[..2 * len], repeats);
+            println!("padsim {n} {med:.4e} {best:.4e} {label} {cmed:.4e} {cbest:.4e}");
             if label == "zoh" {
                 write_f64(&dir.join(format!("n{n}_y.f64")), &y);
             }

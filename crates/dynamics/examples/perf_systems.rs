@@ -1,7 +1,7 @@
 //! Shared construction of the benchmark systems (included by the perf example and the bench).
 //!
 //! For each n: a seeded random stable LTI system with n states, 1 input and 2 outputs, like
-//! the shared baseline `/work/shared/perf/peers.py`: n/2 complex pole pairs with natural
+//! the shared baseline `../shared/perf/peers.py`: n/2 complex pole pairs with natural
 //! frequency log-uniform in [0.5, 30] Hz and ζ uniform in [0.05, 0.7], made dense by a
 //! well-conditioned similarity `A = T J T⁻¹` (T = I + 0.3·G/√n, G standard normal); B, C
 //! standard normal, D = 0.01.
