@@ -75,13 +75,13 @@ def main():
     ratio = lambda a, b: f"{a / b:.2f}" if a and b else "–"  # noqa: E731
     out.append("**Linear systems** (`perf_systems.rs`: n states, 1 input, 2 outputs, dense A, unit "
                "white input, dt = 1e-3 s; padsim through `Simulator::run_inputs`, the whole "
-               "simulator API). Rates in steps/s, per wall second (best and median over all "
-               "rounds) and per second of the thread's CPU time (best over all rounds, and the "
-               "median of the rounds' medians), which the machine's other processes do not "
-               "inflate — the honest comparison on a loaded machine:")
+               "simulator API). Best steps/s over all rounds, per wall second and per second "
+               "of the thread's CPU time (which the machine's other processes do not inflate: "
+               "the honest comparison on a loaded machine); the ratios of the best rates, and "
+               "in brackets of the medians of the rounds' medians:")
     out.append("")
     out.append("| n | padsim ZOH | padsim RK4 (P4 matrix) | C ZOH simd4 -O3 | padsim ZOH / C, wall "
-               "(best) | (medians) | padsim ZOH CPU-time rate | C CPU-time rate | padsim ZOH / C, "
+               "(best) | (medians) | padsim ZOH per CPU s | C per CPU s | padsim ZOH / C, "
                "CPU time (best) | (medians) | max\\|dy\\| padsim vs C |")
     out.append("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for n in (4, 8, 16):
@@ -148,10 +148,10 @@ def main():
         out.append("")
     if designs:
         out.append("**Designs**, simulated seconds per wall second (from `padsim bench designs "
-                   "--short -j 1`: each run's wall time, its frequency-domain prediction "
-                   "included — a fixed ~1–2 s per run, which these short runs do not amortise; "
-                   "`cargo bench --bench slice` gives each design's steps per second with every "
-                   "noise source on, over its warm-up and one simulated hour):")
+                   "--short -j 1`: each run's whole wall time — stepping, ground synthesis, "
+                   "estimators and its frequency-domain prediction, which these short runs do "
+                   "not amortise; `cargo bench --bench slice` gives each design's steps per "
+                   "second with every noise source on, over its warm-up and one simulated hour):")
         out.append("")
         out.append("| design | run | simulated s | wall s | simulated s / wall s |")
         out.append("|---|---|---:|---:|---:|")
