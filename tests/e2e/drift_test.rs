@@ -68,7 +68,20 @@ fn bare_floor_indicated_error_equals_prediction_within_statistical_error() {
             row.rms
         );
     }
-    assert!((bands.total_rms - full).abs() < 1e-3 * full);
+    // The bands stop at 100 Hz; the whole spectrum also holds the filter's aliases at the
+    // multiples of the 100-Hz step rate above (the lower half of the first lies in the last
+    // band): 1.9 % of the mean square by `tools/pins/pins.py` (full 46.117 against 45.674
+    // below the step's Nyquist frequency).
+    let above = 1.0 - (bands.total_rms / full).powi(2);
+    println!(
+        "whole spectrum beyond the Table I bands: {:.3} % of the mean square",
+        100.0 * above
+    );
+    assert!(
+        above > 0.0 && above < 0.019,
+        "{} vs {full}",
+        bands.total_rms
+    );
 }
 
 #[test]
