@@ -74,6 +74,7 @@ pub fn rows() -> Result<Vec<PaperRow>, TestbenchError> {
     let mut spec = table_one_spec()?;
     spec.run.duration_s = spec.run.warmup_s + MEASURED_S;
     let report = crate::run(&spec)?;
+    let rate_hz = 1.0 / spec.run.step_s;
     let mut rows = Vec::new();
     for col in &TABLE_I {
         let tau = col.filter_time_constant_s;
@@ -92,8 +93,24 @@ pub fn rows() -> Result<Vec<PaperRow>, TestbenchError> {
                 )
             } else if within {
                 "within ±35 % (Table I)".to_string()
+            } else if i + 1 == bands.rows.len() {
+                format!(
+                    "outside ±35 % (Table I): the digital filter's alias at 1/h = {rate_hz} Hz, \
+                     which the note's continuous filter has not"
+                )
             } else {
                 "outside ±35 % (Table I)".to_string()
+            };
+            // The last band ends at the step rate 1/h, where the drift test's digital filter
+            // responds fully again: the lower half of that alias peak (width 1/(2πτ)) is in it.
+            let alias = if i + 1 == bands.rows.len() {
+                format!(
+                    "; the band ends at the step rate 1/h = {rate_hz} Hz, where the run's \
+                     digital filter responds fully again: the lower half of that alias (width \
+                     1/(2πτ)) is in it"
+                )
+            } else {
+                String::new()
             };
             rows.push(
                 PaperRow::new(
@@ -105,7 +122,8 @@ pub fn rows() -> Result<Vec<PaperRow>, TestbenchError> {
                 .predicted(row.rms)
                 .verdict(verdict)
                 .note(format!(
-                    "ratio {ratio:.3}; the bare floor's linear model at latitude 90 deg, full spectrum"
+                    "ratio {ratio:.3}; the bare floor's linear model at latitude 90 deg, full \
+                     spectrum{alias}"
                 )),
             );
         }
