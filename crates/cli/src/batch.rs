@@ -313,6 +313,10 @@ impl BatchProgress {
             runs_done: AtomicUsize::new(runs_done),
         };
         p.refresh();
+        // Not a terminal (a Slurm or Kubernetes log): a line every 30 s instead of the bar.
+        if !quiet {
+            crate::lines_when_not_a_terminal(&p.bar, false);
+        }
         p
     }
 

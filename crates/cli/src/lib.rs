@@ -310,33 +310,45 @@ pub fn progress_bar(total: u64, what: &str) -> indicatif::ProgressBar {
             .progress_chars("=> "),
     );
     bar.set_message(what.to_string());
-    if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-        let weak = bar.downgrade();
-        let started = std::time::Instant::now();
-        std::thread::spawn(move || {
-            loop {
-                std::thread::sleep(PROGRESS_LINE_INTERVAL);
-                let Some(b) = weak.upgrade() else { return };
-                if b.is_finished() {
-                    return;
-                }
-                let (pos, len) = (b.position(), b.length().unwrap_or(0).max(1));
-                let rate = pos as f64 / started.elapsed().as_secs_f64().max(1e-9);
-                let left = if rate > 0.0 {
-                    limits::human_duration((len.saturating_sub(pos)) as f64 / rate)
-                } else {
-                    "unknown time".into()
-                };
+    lines_when_not_a_terminal(&bar, true);
+    bar
+}
+
+/// Where stderr is not a terminal (a log, a batch job), a thread prints one line about `bar`
+/// every [`PROGRESS_LINE_INTERVAL`] until it is finished or dropped: its message, the percentage
+/// done, with `counts` the position and length and their rate, and the time left.
+pub fn lines_when_not_a_terminal(bar: &indicatif::ProgressBar, counts: bool) {
+    if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        return;
+    }
+    let weak = bar.downgrade();
+    let started = std::time::Instant::now();
+    std::thread::spawn(move || {
+        loop {
+            std::thread::sleep(PROGRESS_LINE_INTERVAL);
+            let Some(b) = weak.upgrade() else { return };
+            if b.is_finished() {
+                return;
+            }
+            let (pos, len) = (b.position(), b.length().unwrap_or(0).max(1));
+            let rate = pos as f64 / started.elapsed().as_secs_f64().max(1e-9);
+            let left = if rate > 0.0 {
+                limits::human_duration((len.saturating_sub(pos)) as f64 / rate)
+            } else {
+                "unknown time".into()
+            };
+            let pct = 100.0 * pos as f64 / len as f64;
+            if counts {
                 eprintln!(
-                    "{}: {:.0} % ({} of {}), {} per s, about {left} left",
+                    "{}: {pct:.0} % ({} of {}), {} per s, about {left} left",
                     b.message(),
-                    100.0 * pos as f64 / len as f64,
                     output::fmt_sig(pos as f64, 3),
                     output::fmt_sig(len as f64, 3),
                     output::fmt_sig(rate, 3)
                 );
+            } else {
+                eprintln!("{}: {pct:.0} %, about {left} left", b.message());
             }
-        });
-    }
-    bar
+        }
+    });
 }
