@@ -205,6 +205,17 @@ pub(crate) fn gyro_indicated(top: &Top, lat_rad: f64, s: C) -> C {
     theta * (s * kd + kp)
 }
 
+/// The linearised diagram of design `name` (defaults, the gyro under test) on the reference
+/// site at latitude `lat_deg`.
+fn view_at(name: &str, lat_deg: f64) -> padsim_testbench::LinearView {
+    let mut spec = RunSpec {
+        platform: Design::named(name).unwrap(),
+        ..Default::default()
+    };
+    spec.site.latitude_deg = lat_deg;
+    linear_view(&spec, &spec.site().unwrap()).unwrap()
+}
+
 /// Frequencies of the comparison (Hz): the slow tilts, the MIT loop's resonance, the gyro loop.
 pub(crate) const FREQS_HZ: [f64; 7] = [1e-5, 1e-3, 0.0118, 0.1, 1.0, 3.0, 10.0];
 
@@ -236,13 +247,8 @@ fn every_design_transfer_matches_its_closed_form() {
         };
         covered.push(name);
         for lat_deg in [90.0, 42.4] {
-            let mut spec = RunSpec {
-                platform: Design::named(name).unwrap(),
-                ..Default::default()
-            };
-            spec.site.latitude_deg = lat_deg;
             let lat = f64::to_radians(lat_deg);
-            let view = linear_view(&spec, &spec.site().unwrap()).unwrap();
+            let view = view_at(name, lat_deg);
             assert_eq!(view.sources[3].name, "ground/tilt_x");
             let row = |sig: Signal| view.signals.iter().find(|(s, _)| *s == sig).unwrap().1;
             let (mut worst_rel, mut worst_zero): (f64, f64) = (0.0, 0.0);
@@ -366,13 +372,8 @@ fn every_design_transfer_holds_at_the_scale_of_each_column() {
             delta_round_off,
         } = closed_form(name).expect("every design has a closed form");
         for lat_deg in [90.0, 42.4] {
-            let mut spec = RunSpec {
-                platform: Design::named(name).unwrap(),
-                ..Default::default()
-            };
-            spec.site.latitude_deg = lat_deg;
             let lat = f64::to_radians(lat_deg);
-            let view = linear_view(&spec, &spec.site().unwrap()).unwrap();
+            let view = view_at(name, lat_deg);
             let row = |sig: Signal| view.signals.iter().find(|(s, _)| *s == sig).unwrap().1;
             // Worst |padsim − closed|/scale of δ and of the indicated error over the entries
             // whose tolerance is mostly relative (not an allowance); largest share of its
