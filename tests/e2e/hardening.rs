@@ -1490,7 +1490,7 @@ fn arg_mix() -> impl Strategy<Value = Vec<String>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, failure_persistence: None, rng_seed: proptest::test_runner::RngSeed::Fixed(20261226), ..ProptestConfig::default() })]
 
     /// Whatever the mix: no panic, no hang (60 s), an exit code of 0, 1 or 2, and a failure
     /// on one line.
@@ -1553,7 +1553,7 @@ fn interrupt_while_writing(dir: &Path, args: &[&str], tmp_prefix: &str, signal: 
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 4, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 4, failure_persistence: None, rng_seed: proptest::test_runner::RngSeed::Fixed(20261227), ..ProptestConfig::default() })]
 
     /// SIGINT or SIGTERM during a long synth: exit 128 + signal within the grace period, the
     /// previous file untouched, no temporary file left, and the message names the file.

@@ -51,6 +51,17 @@ impl PowerLawSegment {
     }
 }
 
+/// The log-log slope between two points `(f, value)`: `ln(v₁/v₀)/ln(f₁/f₀)`, or in
+/// logarithms where a ratio overflows or underflows (values 400 decades apart).
+fn log_slope(p0: (f64, f64), p1: (f64, f64)) -> f64 {
+    let direct = (p1.1 / p0.1).ln() / (p1.0 / p0.0).ln();
+    if direct.is_finite() {
+        direct
+    } else {
+        (p1.1.ln() - p0.1.ln()) / (p1.0.ln() - p0.0.ln())
+    }
+}
+
 /// `∫_a^b v0·(f/f0)^s·f^k df` for `0 <= a < b <= ∞` (closed form; `∞` if divergent).
 pub fn power_law_integral(v0: f64, f0: f64, s: f64, k: f64, a: f64, b: f64) -> f64 {
     if a.is_nan() || b.is_nan() || b <= a || v0 == 0.0 {
@@ -75,7 +86,22 @@ pub fn power_law_integral(v0: f64, f0: f64, s: f64, k: f64, a: f64, b: f64) -> f
     }
     let l = (b / a).ln();
     let g = if p == 0.0 { l } else { (p * l).exp_m1() / p };
-    v0 * (a / f0).powf(s) * a.powf(k + 1.0) * g
+    let direct = v0 * (a / f0).powf(s) * a.powf(k + 1.0) * g;
+    if direct.is_finite() {
+        return direct;
+    }
+    // A steep law over many decades: a factor alone overflows or underflows (`0·∞`) where the
+    // integral does not. The same integral in logarithms, from the end where the integrand is
+    // largest, `S(x)·x^(k+1)·(1 − e^(−|p|l))/|p|`: infinite only if the integral is.
+    let (x, factor) = if p > 0.0 {
+        (b, -(-p * l).exp_m1() / p)
+    } else if p < 0.0 {
+        (a, (p * l).exp_m1() / p)
+    } else {
+        (a, l)
+    };
+    let ln = v0.abs().ln() + s * (x / f0).ln() + (k + 1.0) * x.ln() + factor.ln();
+    v0.signum() * ln.exp()
 }
 
 /// A PSD that is a straight line on log-log axes between points, with power-law (or zero)
@@ -201,7 +227,7 @@ impl PiecewiseLogLog {
                 f_lo_hz: w[0].0,
                 f_hi_hz: w[1].0,
                 value_at_lo: w[0].1,
-                slope: (w[1].1 / w[0].1).ln() / (w[1].0 / w[0].0).ln(),
+                slope: log_slope(w[0], w[1]),
             })
             .collect();
         Ok(Self {
@@ -483,6 +509,29 @@ impl Psd for PiecewiseLogLog {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_steep_law_over_many_decades_integrates_to_its_finite_value() {
+        // 1.1e-46 → 1.2e-21 Hz, 1.2e-119 → 2.9e284: a slope of 16.1 over 25 decades (found by
+        // the table property test: the closed form was 0·∞ = NaN).
+        let (a, b, va, vb): (f64, f64, f64, f64) = (
+            1.1005633268902275e-46,
+            1.220953594233326e-21,
+            1.234624900084918e-119,
+            2.9097779262080753e284,
+        );
+        let s = (vb.ln() - va.ln()) / (b.ln() - a.ln());
+        let got = power_law_integral(va, a, s, 0.0, a, b);
+        // ∫ = (b·S(b) − a·S(a))/(s + 1), the a-term negligible.
+        let want = b * vb / (s + 1.0);
+        assert!((got / want - 1.0).abs() < 1e-12, "{got} vs {want}");
+        // Seen from the other end, and with f^k weights.
+        let got_b = power_law_integral(vb, b, s, 0.0, a, b);
+        assert!((got_b / want - 1.0).abs() < 1e-12, "{got_b} vs {want}");
+        let w2 = power_law_integral(va, a, s, 2.0, a, b);
+        let want2 = b.powi(3) * vb / (s + 3.0);
+        assert!((w2 / want2 - 1.0).abs() < 1e-12, "{w2} vs {want2}");
+    }
 
     fn demo() -> PiecewiseLogLog {
         PiecewiseLogLog::new(

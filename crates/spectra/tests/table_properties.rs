@@ -32,8 +32,18 @@ fn check(text: &str) -> Result<(), TestCaseError> {
     Ok(())
 }
 
+/// The case the property test found (a slope of 16 over 25 decades, values 400 decades apart:
+/// the band integral was `0·∞` = NaN), kept as a fixed test.
+#[test]
+fn a_table_400_decades_tall_has_a_finite_band_integral() {
+    let text = "1.1005633268902275e-46,1.234624900084918e-119\n\
+                1.220953594233326e-21,2.9097779262080753e284\n";
+    check(text).unwrap();
+}
+
+// Seeds are fixed (`rng_seed`): the same cases on every run, as CI needs.
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 512, rng_seed: proptest::test_runner::RngSeed::Fixed(20261226), ..ProptestConfig::default() })]
 
     #[test]
     fn random_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..300)) {
