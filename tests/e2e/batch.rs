@@ -317,6 +317,58 @@ fn a_killed_batch_resumes_without_redoing_finished_runs() {
 }
 
 /// Runs `padsim batch` unsharded into `dir/whole`, for comparing the cluster scripts' merges.
+#[test]
+fn sigterm_stops_a_batch_of_unlogged_runs_at_once() {
+    // Two runs of ~10⁸ steps each without a run log: they stop on the signal's flag within a
+    // progress chunk, and the batch exits 128 + 15 without a summary of the partial batch.
+    let dir = scratch("sigterm");
+    std::fs::write(
+        dir.join("long.toml"),
+        "[run]\nduration_s = 1000000.0\nwarmup_s = 120.0\n[log]\nenabled = false\n\
+         [platform]\nname = \"mit-level-vial\"\n[[procedure]]\nname = \"platform-error\"\n\
+         [sweep]\nseeds = 2\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let child = padsim()
+        .arg("batch")
+        .arg(dir.join("long.toml"))
+        .args(["-o"])
+        .arg(&out)
+        .args(["-j", "1", "--quiet"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    let pid = child.id().to_string();
+    let sent = Instant::now();
+    assert!(
+        Command::new("kill")
+            .args(["-TERM", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let o = child.wait_with_output().unwrap();
+    let waited = sent.elapsed();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(143), "{err}");
+    assert!(
+        err.contains("terminated by SIGTERM") || err.contains("interrupted by SIGTERM"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(
+        !out.join("summary.json").exists(),
+        "no summary of a partial batch"
+    );
+    // A run left alone would take minutes; stopping takes one progress chunk.
+    assert!(waited < Duration::from_secs(30), "stopped after {waited:?}");
+    eprintln!("SIGTERM: the batch stopped {waited:?} after the signal");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 fn whole_batch(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     let whole = dir.join("whole");
     let o = batch(&[dir], &whole, &["--quiet"]);

@@ -420,6 +420,10 @@ pub fn run_one(
                 None,
             )
             .map_err(|e| crate::one_line(&e)),
+            // Without a log the run still stops on the guard's flag: the guard defers the
+            // signal's exit until every run has stopped.
+            (None, Some(l)) => padsim_testbench::run_stoppable(&sub, &cb, &l.signals.flag())
+                .map_err(|e| e.to_string()),
             _ => padsim_testbench::run_with_progress(&sub, &cb).map_err(|e| e.to_string()),
         };
         match outcome {

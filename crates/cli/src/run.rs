@@ -192,33 +192,35 @@ pub fn run(a: RunArgs) -> Result<()> {
         .map(|r| (r.run.duration_s / r.run.step_s).round() as u64)
         .sum();
     let bar = crate::progress_bar(total_steps, "simulating");
-    let reports: Result<Vec<RunReport>> = runs
-        .par_iter()
-        .enumerate()
-        .map(|(k, r)| {
-            let reported = AtomicU64::new(0);
-            let progress = |done: u64, _total: u64| {
-                bar.inc(done - reported.swap(done, Ordering::Relaxed));
-            };
-            match (logs.get(k), &signals) {
-                (Some(target), Some(sig)) => {
-                    let values = a
-                        .log_values
-                        .then(|| target.path.with_extension("values.jsonl"));
-                    crate::runlog::run_logged(
-                        r,
-                        target,
-                        &progress,
-                        &sig.flag(),
-                        &|| sig.reason(),
-                        values.as_deref(),
-                    )
+    let reports: Result<Vec<RunReport>> =
+        runs.par_iter()
+            .enumerate()
+            .map(|(k, r)| {
+                let reported = AtomicU64::new(0);
+                let progress = |done: u64, _total: u64| {
+                    bar.inc(done - reported.swap(done, Ordering::Relaxed));
+                };
+                match (logs.get(k), &signals) {
+                    (Some(target), Some(sig)) => {
+                        let values = a
+                            .log_values
+                            .then(|| target.path.with_extension("values.jsonl"));
+                        crate::runlog::run_logged(
+                            r,
+                            target,
+                            &progress,
+                            &sig.flag(),
+                            &|| sig.reason(),
+                            values.as_deref(),
+                        )
+                    }
+                    (None, Some(sig)) => padsim_testbench::run_stoppable(r, &progress, &sig.flag())
+                        .map_err(Into::into),
+                    _ => padsim_testbench::run_with_progress(r, &progress).map_err(Into::into),
                 }
-                _ => padsim_testbench::run_with_progress(r, &progress).map_err(Into::into),
-            }
-            .with_context(|| format!("design `{}`", r.platform.name()))
-        })
-        .collect::<Result<_>>();
+                .with_context(|| format!("design `{}`", r.platform.name()))
+            })
+            .collect::<Result<_>>();
     bar.finish_and_clear();
     if signals.is_some() && crate::interrupt::requested() {
         // Where the runs stopped and that their logs were finished; then what was not written.

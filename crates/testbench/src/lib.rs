@@ -75,7 +75,7 @@ pub use run::{
     DesignPrediction, FullSpectrum, LinearView, PROGRESS_INTERVAL_STEPS, Prepared, SignalObserver,
     Source, WARMUP_TIME_CONSTANTS, band_table, build_diagram, check_before_run,
     ground_full_spectra, ground_response, is_linear, linear_view, predict, predicted_bands,
-    prepare, required_warmup_s, run, run_logged, run_observed, run_with_progress,
+    prepare, required_warmup_s, run, run_logged, run_observed, run_stoppable, run_with_progress,
 };
 pub use runlog::{
     EventLevel, LogChannel, LogField, LogFrame, LogKind, LogLayout, RunLog, log_diagram, log_layout,

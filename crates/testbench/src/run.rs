@@ -846,6 +846,19 @@ pub fn run_observed(
     run_inner(spec, progress, extra, None, None)
 }
 
+/// [`run_with_progress`] that ends with [`TestbenchError::Interrupted`] once `stop` is set
+/// (looked at every [`PROGRESS_INTERVAL_STEPS`] steps): a run a signal handler can stop.
+///
+/// # Errors
+/// As [`run`]; [`TestbenchError::Interrupted`].
+pub fn run_stoppable(
+    spec: &RunSpec,
+    progress: &(dyn Fn(u64, u64) + Sync),
+    stop: &AtomicBool,
+) -> Result<RunReport, TestbenchError> {
+    run_inner(spec, progress, &mut NoSignals, None, Some(stop))
+}
+
 /// [`run_with_progress`] with a run log: the diagram built with every port the log reads
 /// exported ([`crate::log_diagram`]), `log` told the layout ([`RunLog::begin`]), then fed
 /// each channel at its due steps — warm-up included — and the events (the start, the warm-up's
