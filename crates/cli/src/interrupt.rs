@@ -114,8 +114,8 @@ pub fn install() -> std::io::Result<()> {
 
 /// While `on`, a first signal does not end the process after the grace period: the work in
 /// progress stops by itself (a logged run finishes its log cleanly) and its command then calls
-/// [`exit_if_requested`]. A second signal still exits at once. [`StopGuard`] is the scoped form.
-pub fn defer(on: bool) {
+/// [`exit_if_requested`]. A second signal still exits at once. Used through [`StopGuard`].
+fn defer(on: bool) {
     DEFERRED.store(on, Ordering::SeqCst);
 }
 

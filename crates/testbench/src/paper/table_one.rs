@@ -84,6 +84,10 @@ pub fn rows() -> Result<Vec<PaperRow>, TestbenchError> {
         let tau_id = format!("tau-{tau}s");
         for (i, (row, &cell)) in bands.rows.iter().zip(&col.band_millideg_per_hr).enumerate() {
             let ratio = row.rms / cell;
+            // The first multiple of the step rate 1/h at or above the band's lower edge, if the
+            // band holds it: there the drift test's digital filter responds fully again.
+            let first = rate_hz * (row.f_lo_hz / rate_hz).ceil().max(1.0);
+            let alias_hz = (first <= row.f_hi_hz).then_some(first);
             let within = (ratio - 1.0).abs() <= 0.35;
             let verdict = if (i, tau) == CONTRADICTORY_CELL {
                 format!(
@@ -93,25 +97,20 @@ pub fn rows() -> Result<Vec<PaperRow>, TestbenchError> {
                 )
             } else if within {
                 "within ±35 % (Table I)".to_string()
-            } else if i + 1 == bands.rows.len() {
+            } else if let Some(f) = alias_hz {
                 format!(
-                    "outside ±35 % (Table I): the digital filter's alias at 1/h = {rate_hz} Hz, \
-                     which the note's continuous filter has not"
+                    "outside ±35 % (Table I): the digital filter's alias at {f} Hz, which the \
+                     note's continuous filter has not"
                 )
             } else {
                 "outside ±35 % (Table I)".to_string()
             };
-            // The last band ends at the step rate 1/h, where the drift test's digital filter
-            // responds fully again: the lower half of that alias peak (width 1/(2πτ)) is in it.
-            let alias = if i + 1 == bands.rows.len() {
+            let alias = alias_hz.map_or_else(String::new, |f| {
                 format!(
-                    "; the band ends at the step rate 1/h = {rate_hz} Hz, where the run's \
-                     digital filter responds fully again: the lower half of that alias (width \
-                     1/(2πτ)) is in it"
+                    "; the run's digital filter responds fully again at the multiple {f} Hz of \
+                     its step rate, in the band: that alias (width 1/(2πτ)) is in it"
                 )
-            } else {
-                String::new()
-            };
+            });
             rows.push(
                 PaperRow::new(
                     format!("table-i/{tau_id}/band-{}", band_label(i)),

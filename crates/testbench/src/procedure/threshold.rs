@@ -60,11 +60,10 @@ pub fn dead_zone_mean(c1: f64, a0: f64, mu: f64, sigma: f64) -> f64 {
         };
     }
     let phi = |z: f64| (-0.5 * z * z).exp() / (2.0 * std::f64::consts::PI).sqrt();
-    let cdf = |z: f64| 0.5 * erfc(-z / std::f64::consts::SQRT_2);
     let zp = (mu - a0) / sigma;
     let zm = (-mu - a0) / sigma;
-    let upper = (mu - a0) * cdf(zp) + sigma * phi(zp);
-    let lower = (-mu - a0) * cdf(zm) + sigma * phi(zm);
+    let upper = (mu - a0) * normal_cdf(zp) + sigma * phi(zp);
+    let lower = (-mu - a0) * normal_cdf(zm) + sigma * phi(zm);
     c1 * (upper - lower)
 }
 
@@ -169,23 +168,38 @@ impl Estimator for MeanReadingEstimator {
 /// run's seen spectrum of `instrument_input`): `E[F(u)] − g_IA` with
 /// `u ~ N(g_IA + b₀ + bias, σ²)`.
 pub fn predict_mean_reading(model: &ThresholdModel, input_variance: f64) -> f64 {
-    let sigma = (input_variance + model.noise_variance).max(0.0).sqrt();
-    let mu = model.gravity_m_s2 + model.applied_m_s2 + model.bias_m_s2;
+    let (mu, sigma) = model.input_mean_and_sigma(input_variance);
     dead_zone_mean(model.gain, model.threshold_m_s2, mu, sigma) - model.gravity_m_s2
+}
+
+/// `Φ(z)`, the standard normal distribution function.
+fn normal_cdf(z: f64) -> f64 {
+    0.5 * erfc(-z / std::f64::consts::SQRT_2)
+}
+
+impl ThresholdModel {
+    /// `(μ, σ)` of the input `u` the threshold acts on, for an input of variance
+    /// `input_variance` from the run's spectrum: gravity's component plus the test input plus
+    /// the bias, and the input's and the sensor's own noise together.
+    fn input_mean_and_sigma(&self, input_variance: f64) -> (f64, f64) {
+        let sigma = (input_variance + self.noise_variance).max(0.0).sqrt();
+        (
+            self.gravity_m_s2 + self.applied_m_s2 + self.bias_m_s2,
+            sigma,
+        )
+    }
 }
 
 /// `∂E[F(u)]/∂μ = c₁[Φ((μ − a₀)/σ) + Φ((−μ − a₀)/σ)]`, the probability of being outside the
 /// dead zone times the gain: how a slow offset of the input moves the mean reading (the
 /// quantities of [`predict_mean_reading`]).
 pub fn mean_reading_slope(model: &ThresholdModel, input_variance: f64) -> f64 {
-    let sigma = (input_variance + model.noise_variance).max(0.0).sqrt();
-    let mu = model.gravity_m_s2 + model.applied_m_s2 + model.bias_m_s2;
+    let (mu, sigma) = model.input_mean_and_sigma(input_variance);
     let a0 = model.threshold_m_s2;
     if sigma <= 0.0 {
         return if mu.abs() > a0 { model.gain } else { 0.0 };
     }
-    let cdf = |z: f64| 0.5 * erfc(-z / std::f64::consts::SQRT_2);
-    model.gain * (cdf((mu - a0) / sigma) + cdf((-mu - a0) / sigma))
+    model.gain * (normal_cdf((mu - a0) / sigma) + normal_cdf((-mu - a0) / sigma))
 }
 
 /// The rms of the accelerometer's input about its mean (`b₁`, what masks the threshold).
