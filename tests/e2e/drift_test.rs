@@ -11,14 +11,19 @@ const TABLE_I_10S_TOTAL: f64 = padsim_spectra::reference::TABLE_I[0].total_milli
 /// The metric of the default drift test.
 const TAU_10S: &str = "gyro-drift-filter/tau_10s";
 
-fn six_hours(design: &str) -> RunReport {
+/// Six hours of `design` after a 10-min warm-up, the default gyro and drift test.
+fn six_hours_spec(design: &str) -> RunSpec {
     let mut spec = RunSpec {
         platform: Design::named(design).unwrap(),
         ..Default::default()
     };
     spec.run.duration_s = 6.0 * 3600.0 + 600.0;
     spec.run.warmup_s = 600.0;
-    run(&spec).unwrap()
+    spec
+}
+
+fn six_hours(design: &str) -> RunReport {
+    run(&six_hours_spec(design)).unwrap()
 }
 
 /// `|simulated − predicted| ≤ 3 σ`, σ the run's computed standard error (a 3-σ acceptance:
@@ -68,20 +73,21 @@ fn bare_floor_indicated_error_equals_prediction_within_statistical_error() {
             row.rms
         );
     }
-    // The bands stop at 100 Hz; the whole spectrum also holds the filter's aliases at the
-    // multiples of the 100-Hz step rate above (the lower half of the first lies in the last
-    // band): 1.9 % of the mean square by `tools/pins/pins.py` (full 46.117 against 45.674
-    // below the step's Nyquist frequency).
-    let above = 1.0 - (bands.total_rms / full).powi(2);
+    // The bands stop at the last Table I edge (100 Hz); the whole spectrum also holds the
+    // digital filter's aliases at the multiples of the step rate above it: the bands' total is
+    // the full spectrum's integral to that edge, the rest lies beyond it.
+    let fs = padsim_testbench::ground_full_spectra(&six_hours_spec("bare-floor")).unwrap();
+    let f = fs.iter().find(|s| s.metric == TAU_10S).unwrap();
+    let edge = *padsim_spectra::reference::TABLE_I_BAND_EDGES_HZ
+        .last()
+        .unwrap();
+    let (below, beyond) = (f.mean_square(0.0, edge), f.mean_square(edge, f64::INFINITY));
     println!(
         "whole spectrum beyond the Table I bands: {:.3} % of the mean square",
-        100.0 * above
+        100.0 * beyond / (full * full)
     );
-    assert!(
-        above > 0.0 && above < 0.019,
-        "{} vs {full}",
-        bands.total_rms
-    );
+    assert!((bands.total_rms.powi(2) / below - 1.0).abs() < 1e-12);
+    assert!(((below + beyond) / (full * full) - 1.0).abs() < 1e-12);
 }
 
 #[test]

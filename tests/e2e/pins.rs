@@ -229,102 +229,15 @@ pub(crate) const FREQS_HZ: [f64; 7] = [1e-5, 1e-3, 0.0118, 0.1, 1.0, 3.0, 10.0];
 /// ≥ 1e-4, the indicated error's ≥ 1e-12, the azimuth's reach through the output axis at
 /// 1e-5 Hz). Not below every entry: δ per unit acceleration (m/s²) falls under the δ floor at
 /// high frequency (`mit-level-vial` 5.7e-10 at 10 Hz, `nortronics-blend` 1.1e-10), and
-/// `nortronics-blend`'s δ/θ₀ is 6e-11 at 1e-5 Hz;
-/// [`every_design_transfer_holds_at_the_scale_of_each_column`] pins every design without these
-/// floors.
+/// `nortronics-blend`'s δ/θ₀ is 6e-11 at 1e-5 Hz; so the designs' own comparison
+/// ([`every_design_transfer_holds_at_the_scale_of_each_column`]) keeps these floors only for
+/// entries whose closed form is zero, and [`close`] serves the variants of `pins_b.rs`.
 pub(crate) fn close(got: C, want: C, floor: f64) -> bool {
     (got - want).norm() <= 1e-9 * want.norm() + floor
 }
 
-#[test]
-fn every_design_transfer_matches_its_closed_form() {
-    let mut covered = Vec::new();
-    let mut missing = Vec::new();
-    for &name in Design::NAMES {
-        let Some(Form { top: form, .. }) = closed_form(name) else {
-            missing.push(name);
-            continue;
-        };
-        covered.push(name);
-        for lat_deg in [90.0, 42.4] {
-            let lat = f64::to_radians(lat_deg);
-            let view = view_at(name, lat_deg);
-            assert_eq!(view.sources[3].name, "ground/tilt_x");
-            let row = |sig: Signal| view.signals.iter().find(|(s, _)| *s == sig).unwrap().1;
-            let (mut worst_rel, mut worst_zero): (f64, f64) = (0.0, 0.0);
-            for &f in &FREQS_HZ {
-                let s = C::new(0.0, 2.0 * PI * f);
-                for ch in 0..6 {
-                    // The channel as the prediction weights it: value + s·rate.
-                    let (value, rate) = if ch < 3 {
-                        (form(Input::Accel(ch), s, lat), Top::still())
-                    } else {
-                        (
-                            form(Input::Angle(ch - 3), s, lat),
-                            form(Input::AngleRate(ch - 3), s, lat),
-                        )
-                    };
-                    let combined = value.plus_scaled(s, rate);
-                    for (sig, want, floor) in [
-                        (Signal::DeltaX, combined.att[0], 1e-10),
-                        (Signal::DeltaY, combined.att[1], 1e-10),
-                        (
-                            Signal::IndicatedError,
-                            gyro_indicated(&combined, lat, s),
-                            1e-15,
-                        ),
-                    ] {
-                        let got = view.transfer(sig, ch, f).unwrap();
-                        if want.norm() > 0.0 {
-                            worst_rel = worst_rel.max((got - want).norm() / want.norm());
-                        } else {
-                            worst_zero = worst_zero.max(got.norm());
-                        }
-                        assert!(
-                            close(got, want, floor),
-                            "{name}, {lat_deg}°, {f} Hz, {}, {sig:?}: padsim {got} vs closed {want}",
-                            view.sources[ch].name
-                        );
-                    }
-                    // Each column of an angular channel on its own: the rate column is what the
-                    // case geometry sees of the ground's rate (e_i·ω), the value column the rest.
-                    if ch >= 3 {
-                        let cols = view.columns[ch];
-                        for (col, top) in [(cols.value, value), (cols.rate.unwrap(), rate)] {
-                            for (sig, want, floor) in [
-                                (Signal::DeltaX, top.att[0], 1e-10),
-                                (Signal::DeltaY, top.att[1], 1e-10),
-                                (Signal::IndicatedError, gyro_indicated(&top, lat, s), 1e-15),
-                            ] {
-                                let got =
-                                    frequency_response(&view.model, col, row(sig), f).unwrap();
-                                assert!(
-                                    close(got, want, floor),
-                                    "{name}, {lat_deg}°, {f} Hz, {} column {col}, {sig:?}: padsim \
-                                     {got} vs closed {want}",
-                                    view.sources[ch].name
-                                );
-                            }
-                        }
-                    }
-                }
-            }
-            println!(
-                "{name} at {lat_deg}°: worst relative difference {worst_rel:.2e}; largest \
-                 padsim value where the closed form is 0: {worst_zero:.2e}"
-            );
-        }
-    }
-    println!("closed forms cover: {}", covered.join(", "));
-    assert!(
-        missing.is_empty(),
-        "design(s) without a closed form: {} (add one function to `closed_form`)",
-        missing.join(", ")
-    );
-}
-
-/// [`every_design_transfer_matches_its_closed_form`] for every design without its absolute
-/// floors on every entry (1e-10 per unit on δ, 1e-15 on the indicated error): the
+/// Every design's transfers against its closed form, without [`close`]'s absolute floors on
+/// every entry (1e-10 per unit on δ, 1e-15 on the indicated error): the
 /// δ floor is above `nortronics-blend`'s δ per unit acceleration from ~3 Hz up (1.1e-10
 /// m⁻¹s² at 10 Hz) and above its δ/θ₀ at 1e-5 Hz (6e-11), the indicated-error floor near its
 /// indicated error per unit tilt there (4e-15), so there the main test checks little or
@@ -365,12 +278,22 @@ fn every_design_transfer_holds_at_the_scale_of_each_column() {
                 .sum::<f64>()
     };
     let (delta_floor, indicated_floor) = (1e-10, 1e-15);
+    let missing: Vec<&str> = Design::NAMES
+        .iter()
+        .map(|n| n.as_ref())
+        .filter(|n: &&str| closed_form(n).is_none())
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "design(s) without a closed form: {} (add one row to `closed_form`)",
+        missing.join(", ")
+    );
     for &name in Design::NAMES {
         let Form {
             top: form,
             accel_rel,
             delta_round_off,
-        } = closed_form(name).expect("every design has a closed form");
+        } = closed_form(name).expect("checked above");
         for lat_deg in [90.0, 42.4] {
             let lat = f64::to_radians(lat_deg);
             let view = view_at(name, lat_deg);

@@ -1,5 +1,5 @@
 //! Closed forms of `pendulum-controlled` and `nortronics-blend` for
-//! [`super::pins::every_design_transfer_matches_its_closed_form`]: for each ground input column
+//! [`super::pins::every_design_transfer_holds_at_the_scale_of_each_column`]: for each ground input column
 //! the top stage's attitude and rate, written here from the block equations of each design's
 //! diagram (the sensors' and blocks' documented equations) with the design's default
 //! parameters — not from padsim's transfer code or the designs' own response helpers.
