@@ -2,7 +2,8 @@
 //!
 //! - every design's transfer from every ground channel (acceleration, tilt, tilt rate through the
 //!   case geometry, azimuth) to δ and to the gyro's indicated error, against closed forms written
-//!   here from the physics — one function per design ([`closed_form`]);
+//!   here and in `pins_a.rs`, `pins_b.rs` from the physics — one row per design in
+//!   [`closed_form`];
 //! - the full-spectrum totals of the Table I study (four τ) and of the accelerometer study
 //!   (T = 5 s, 50 s) against `tools/pins/pins.json`, computed outside padsim by
 //!   `tools/pins/pins.py` (numpy/scipy, hand-written transfer functions and spectra);
